@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.22)
+project(rheoband VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(RHEOBAND_WERROR "Treat compiler warnings as errors" OFF)
+option(RHEOBAND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(RHEOBAND_BUILD_TESTS "Build the test suite" ON)
+option(RHEOBAND_BUILD_BENCH "Build the benchmarks" ON)
+
+# One warning set for every target of the project (not for third-party code).
+add_library(rheoband_warnings INTERFACE)
+target_compile_options(rheoband_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+  $<$<BOOL:${RHEOBAND_WERROR}>:-Werror>)
+if(RHEOBAND_SANITIZE)
+  target_compile_options(rheoband_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(rheoband_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Dependencies: all from Debian packages (scripts/install-deps.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "rheoband needs the serial HDF5 library; CMake found the parallel one")
+endif()
+find_package(SUNDIALS 6 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(particle)
+add_subdirectory(continuum)
+add_subdirectory(coupling)
+
+if(RHEOBAND_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(RHEOBAND_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

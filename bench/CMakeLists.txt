@@ -1,0 +1,6 @@
+# Benchmarks print figures (JSON); CI builds them but runs no timing assertion.
+foreach(dir particle continuum)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

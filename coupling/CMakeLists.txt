@@ -1,0 +1,14 @@
+# What joins the engines: scenes, sweeps, fits, predictions, comparisons, the command line.
+add_library(rheoband_coupling
+  scene.cpp
+  scene_keys.cpp
+  particle_scene.cpp
+  summary.cpp
+)
+target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_continuum
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen fmt::fmt
+  PRIVATE rheoband_warnings)
+
+add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp)
+target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 rheoband_warnings)

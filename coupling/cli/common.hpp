@@ -1,0 +1,28 @@
+#pragma once
+// What every subcommand shares: a scene file, --set overrides, --out.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "coupling/scene.hpp"
+
+namespace rheoband::cli {
+
+struct CommonOptions {
+  std::string scene;                 // empty: the command's embedded default
+  std::vector<std::string> overrides;  // --set key=value
+  std::string out = "out";
+};
+
+void addCommonOptions(CLI::App& command, CommonOptions& options, bool sceneRequired);
+
+// Reads the scene (or `embeddedDefault` when no file was given), applies the overrides and
+// rejects unknown keys.
+coupling::Scene loadScene(const CommonOptions& options, const std::string& embeddedDefault = "");
+
+// Each subcommand lives in its own cmd_*.cpp and registers itself here. A callback returns the
+// process exit status; std::invalid_argument from anywhere becomes a one-line error and exit 2.
+void registerShear(CLI::App& app);
+
+}  // namespace rheoband::cli

@@ -1,0 +1,47 @@
+// rheoband: the command-line program. Subcommands are registered from cmd_*.cpp.
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+#include "coupling/cli/common.hpp"
+
+namespace rheoband::cli {
+
+void addCommonOptions(CLI::App& command, CommonOptions& options, bool sceneRequired) {
+  auto* scene = command.add_option("scene", options.scene, "scene file (TOML)");
+  if (sceneRequired) scene->required();
+  command.add_option("--set", options.overrides, "override a scene key: --set system.phi=0.7")
+      ->take_all();
+  command.add_option("--out", options.out, "output directory")->capture_default_str();
+}
+
+coupling::Scene loadScene(const CommonOptions& options, const std::string& embeddedDefault) {
+  coupling::Scene scene = options.scene.empty()
+                              ? coupling::Scene::fromString(embeddedDefault, "embedded default")
+                              : coupling::Scene::fromFile(options.scene);
+  for (const auto& assignment : options.overrides) scene.set(assignment);
+  scene.rejectUnknownKeys();
+  return scene;
+}
+
+}  // namespace rheoband::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
+  app.require_subcommand(1);
+  rheoband::cli::registerShear(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "rheoband: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

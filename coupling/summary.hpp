@@ -1,0 +1,20 @@
+#pragma once
+// summary.json: the small file beside every result that scripts and tests read.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace rheoband::coupling {
+
+using Json = nlohmann::ordered_json;
+
+// {"mean": m, "sem": s}; non-finite values become null so the file stays valid JSON.
+Json meanSem(double mean, double sem);
+
+// Creates DIR if needed and writes DIR/NAME through a temporary file and a rename, so a reader
+// never sees half a file.
+void writeJsonFile(const std::string& dir, const Json& content,
+                   const std::string& name = "summary.json");
+Json readJsonFile(const std::string& path);  // clear one-line error when missing or corrupt
+
+}  // namespace rheoband::coupling

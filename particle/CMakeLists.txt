@@ -1,0 +1,21 @@
+# The MD engine. Knows nothing of scenes, the continuum model or the command line.
+add_library(rheoband_particle
+  system_params.cpp
+  initial_state.cpp
+  neighbor_list.cpp
+  pair_forces.cpp
+  integrator.cpp
+  simulation.cpp
+  block_average.cpp
+  h5md_writer.cpp
+  checkpoint.cpp
+  shear_run.cpp
+  progress.cpp
+)
+target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX HDF5::HDF5
+  PRIVATE rheoband_warnings fmt::fmt)
+# Observables of structure, dynamics and bands live in their own folder.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/observables/CMakeLists.txt)
+  add_subdirectory(observables)
+endif()
