@@ -3,6 +3,7 @@ add_library(rheoband_coupling
   scene.cpp
   scene_keys.cpp
   particle_scene.cpp
+  shear_summary.cpp
   summary.cpp
 )
 target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})
@@ -11,4 +12,8 @@ target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_contin
   PRIVATE rheoband_warnings)
 
 add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp)
-target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 rheoband_warnings)
+target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::OpenMP_CXX rheoband_warnings)
+
+# Constitutive fits of flow curves (coupling/fit*.cpp) and `rheoband fit`.
+target_sources(rheoband_coupling PRIVATE fit.cpp fit_models.cpp)
+target_sources(rheoband PRIVATE cli/cmd_fit.cpp)

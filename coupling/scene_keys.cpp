@@ -15,7 +15,7 @@ const std::set<std::string>& knownSceneKeys() {
       "shear.rate", "shear.rates", "shear.transient_strain", "shear.measure_strain",
       "shear.sample_every", "shear.blocks",
       // output and restart
-      "output.checkpoint_every", "output.trajectory_every", "output.progress",
+      "output.checkpoint_every", "output.checkpoint_seconds", "output.progress",
       // continuum solver (continuum/)
       "continuum.height", "continuum.rate", "continuum.rates", "continuum.kappa",
       "continuum.cells", "continuum.flow_curve.*", "continuum.*",

@@ -3,8 +3,6 @@ add_library(rheoband_particle
   system_params.cpp
   initial_state.cpp
   neighbor_list.cpp
-  pair_forces.cpp
-  integrator.cpp
   simulation.cpp
   block_average.cpp
   h5md_writer.cpp
@@ -16,6 +14,7 @@ target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX HDF5::HDF5
   PRIVATE rheoband_warnings fmt::fmt)
 # Observables of structure, dynamics and bands live in their own folder.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/observables/CMakeLists.txt)
+option(RHEOBAND_OBSERVABLES "Build the observables folder" ON)
+if(RHEOBAND_OBSERVABLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/observables/CMakeLists.txt)
   add_subdirectory(observables)
 endif()

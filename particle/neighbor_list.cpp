@@ -1,1 +1,139 @@
-// placeholder, being written
+#include "particle/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rheoband::particle {
+
+namespace {
+double maxDiameter(const ParticleState& s) {
+  return s.size() == 0 ? 1.0 : *std::max_element(s.diameter.begin(), s.diameter.end());
+}
+}  // namespace
+
+bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const {
+  if (!valid_ || refX_.size() != s.size()) return true;
+  const std::size_t n = s.size();
+  double maxD2 = 0.0;
+#pragma omp parallel for reduction(max : maxD2) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = s.x[i] + s.unwrapX[i] - refX_[i];
+    const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
+    maxD2 = std::max(maxD2, dx * dx + dy * dy);
+  }
+  return 2.0 * std::sqrt(maxD2) + std::abs(box.offset() - refOffset_) >= skin_;
+}
+
+void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box) {
+  const double length = box.length();
+  const double rList = maxDiameter(s) * cutoffFactor_ + skin_;
+  // |tilt| <= 1/2, so a lab distance r spans at most r sqrt(1 + 1/4) in the sheared coordinate.
+  cellsX_ = static_cast<int>(length / (rList * std::sqrt(1.25)));
+  cellsY_ = static_cast<int>(length / rList);
+  const std::size_t n = s.size();
+  cellOf_.resize(n);
+  if (cellsX_ < 3 || cellsY_ < 3) {  // small box: one cell, all pairs
+    cellsX_ = cellsY_ = 1;
+  }
+  const double tilt = box.wrappedOffset() / length;
+  const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
+  for (std::size_t i = 0; i < n; ++i) {
+    double sx = s.x[i] - tilt * s.y[i];
+    if (sx < 0) sx += length;
+    if (sx >= length) sx -= length;
+    const int cx = std::min(cellsX_ - 1, static_cast<int>(sx * invCellX));
+    const int cy = std::min(cellsY_ - 1, static_cast<int>(s.y[i] * invCellY));
+    cellOf_[i] = cy * cellsX_ + cx;
+  }
+  // counting sort: deterministic, O(N)
+  const std::size_t cells = static_cast<std::size_t>(cellsX_) * cellsY_;
+  cellStart_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  cellParticles_.resize(n);
+  std::vector<std::int32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+}
+
+void NeighborList::reorderByCell(ParticleState& s) {
+  const std::size_t n = s.size();
+  auto permute = [&](auto& a) {
+    auto copy = a;
+    for (std::size_t k = 0; k < n; ++k) a[k] = copy[cellParticles_[k]];
+  };
+  for (auto* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.unwrapX, &s.unwrapY, &s.diameter}) {
+    permute(*a);
+  }
+  permute(s.species);
+  permute(s.id);
+  // cellParticles_ becomes the identity in the new order
+  for (std::size_t k = 0; k < n; ++k) {
+    cellOf_[k] = 0;
+    cellParticles_[k] = static_cast<std::int32_t>(k);
+  }
+}
+
+void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reorder) {
+  const std::size_t n = s.size();
+  buildCells(s, box);
+  if (reorder) {
+    reorderByCell(s);
+    buildCells(s, box);
+  }
+  counts_.assign(n, 0);
+  bool overflow = true;
+  while (overflow) {
+    overflow = false;
+    neighbors_.resize(n * stride_);
+#pragma omp parallel for schedule(static) reduction(|| : overflow)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = s.x[i], yi = s.y[i], di = s.diameter[i];
+      const int cell = cellOf_[i];
+      const int cx = cell % cellsX_, cy = cell / cellsX_;
+      std::int32_t* out = &neighbors_[i * stride_];
+      std::size_t found = 0;
+      const int reach = (cellsX_ == 1) ? 0 : 1;
+      for (int oy = -reach; oy <= reach; ++oy) {
+        // Across the y boundary the sheared frame is periodic with no extra shift.
+        const int ny = (cy + oy + cellsY_) % cellsY_;
+        for (int ox = -reach; ox <= reach; ++ox) {
+          const int nx = (cx + ox + cellsX_) % cellsX_;
+          const int c = ny * cellsX_ + nx;
+          for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
+            const auto j = static_cast<std::size_t>(cellParticles_[k]);
+            if (j == i) continue;
+            const auto mi = box.minimumImage(xi - s.x[j], yi - s.y[j]);
+            const double rl = 0.5 * (di + s.diameter[j]) * cutoffFactor_ + skin_;
+            if (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl) {
+              if (found < stride_) out[found] = static_cast<std::int32_t>(j);
+              ++found;
+            }
+          }
+        }
+      }
+      if (found > stride_) overflow = true;
+      counts_[i] = static_cast<std::int32_t>(std::min(found, stride_));
+      // sort by id: the force sum order no longer depends on memory order or build time
+      std::sort(out, out + counts_[i],
+                [&s](std::int32_t a, std::int32_t b) { return s.id[a] < s.id[b]; });
+    }
+    if (overflow) stride_ *= 2;
+  }
+  refX_.resize(n);
+  refY_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    refX_[i] = s.x[i] + s.unwrapX[i];
+    refY_[i] = s.y[i] + s.unwrapY[i];
+  }
+  refOffset_ = box.offset();
+  valid_ = true;
+  ++builds_;
+}
+
+std::size_t NeighborList::memoryBytes() const {
+  return (neighbors_.capacity() + counts_.capacity() + cellOf_.capacity() +
+          cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
+         (refX_.capacity() + refY_.capacity()) * sizeof(double);
+}
+
+}  // namespace rheoband::particle

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);
+  rheoband::cli::registerFit(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

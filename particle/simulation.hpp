@@ -1,0 +1,84 @@
+#pragma once
+// One simulated system: state, Lees-Edwards box, neighbour list and the velocity-Verlet
+// integrator (the LAMMPS scheme: half kick, drift, boundary remap, forces with the half-step
+// velocities in the damping, half kick). The shear rate is imposed through the box only:
+// no thermostat, no SLLOD; velocities are lab-frame and jump by rate * L across y.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "particle/box.hpp"
+#include "particle/neighbor_list.hpp"
+#include "particle/pair_forces.hpp"
+#include "particle/state.hpp"
+#include "particle/system_params.hpp"
+
+namespace rheoband::particle {
+
+// Thrown when the integration breaks down (non-finite values or an overlap explosion).
+class BlowUp : public std::runtime_error {
+ public:
+  BlowUp(long long step, long long particleId, const std::string& what);
+  long long step;
+  long long particleId;
+};
+
+// Global means of one sampled step. Stresses resist the flow (sigma_xy > 0 at rate > 0);
+// pressure is compressive positive. "kinetic" uses the peculiar velocity v - rate (y - L/2) x.
+struct Thermo {
+  double stressXYVirial, stressXYKinetic;
+  double stressXXVirial, stressYYVirial, stressXXKinetic, stressYYKinetic;
+  double pressureVirial, pressureKinetic;
+  double energyPerParticle;
+  double zRepulsive, zAttractive;  // contacts per particle, 2 pairs / N
+  double granularTemperature;      // <|c|^2> / 2 per particle (2D, m = 1)
+  double stressXY() const { return stressXYVirial + stressXYKinetic; }
+  double pressure() const { return pressureVirial + pressureKinetic; }
+  double z() const { return zRepulsive + zAttractive; }
+};
+
+class Simulation {
+ public:
+  Simulation(const SystemParams& system, const IntegratorParams& integrator, double rate,
+             ParticleState state, double strain = 0.0, long long step = 0);
+
+  // Advances one step; with `sample`, the force evaluation also fills the pair sums.
+  void step(bool sample = false);
+  // Recomputes forces for the current positions (e.g. at the start of a run).
+  void computeForces(bool sample);
+  Thermo thermo() const;  // from the last sampled force evaluation and the current velocities
+
+  void setRate(double rate) { rate_ = rate; }
+  double rate() const { return rate_; }
+  double time() const { return static_cast<double>(step_) * integrator_.dt; }
+  long long stepCount() const { return step_; }
+  const ParticleState& state() const { return state_; }
+  ParticleState& mutableState() { return state_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  const PairSums& pairSums() const { return sums_; }
+  const NeighborList& neighborList() const { return list_; }
+  const SystemParams& system() const { return system_; }
+  const IntegratorParams& integrator() const { return integrator_; }
+  // Sets all velocities to the affine profile v_x = rate (y - L/2), zero total momentum.
+  void setAffineVelocities();
+  // The random start overlaps deeply by construction: its relaxation turns the check off.
+  void setOverlapCheck(bool on) { overlapCheck_ = on; }
+
+ private:
+  void driftAndRemap();
+  void kick();
+  void checkFinite() const;
+
+  SystemParams system_;
+  IntegratorParams integrator_;
+  double rate_;
+  ParticleState state_;
+  LeesEdwardsBox box_;
+  NeighborList list_;
+  PairSums sums_;
+  long long step_;
+  long long rebuildsSinceReorder_ = 0;
+  bool overlapCheck_ = true;
+};
+
+}  // namespace rheoband::particle
