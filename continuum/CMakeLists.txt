@@ -1,3 +1,11 @@
 # The 1D non-local constitutive solver on SUNDIALS. Knows nothing of particles.
-add_library(rheoband_continuum INTERFACE)
-target_include_directories(rheoband_continuum INTERFACE ${PROJECT_SOURCE_DIR})
+add_library(rheoband_continuum
+  flow_curve.cpp
+  equal_area.cpp
+  profile_analysis.cpp
+  steady.cpp
+)
+target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(rheoband_continuum
+  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
+          rheoband_warnings)

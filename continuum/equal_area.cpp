@@ -1,0 +1,142 @@
+#include "continuum/equal_area.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace rheoband::continuum {
+
+KappaForm kappaFormFromName(const std::string& name) {
+  if (name == "constant") return KappaForm::kConstant;
+  if (name == "dhont") return KappaForm::kDhont;
+  if (name == "divergence") return KappaForm::kDivergence;
+  throw std::invalid_argument("kappa form \"" + name +
+                              "\" is not one of: constant, dhont, divergence");
+}
+
+std::string kappaFormName(KappaForm form) {
+  switch (form) {
+    case KappaForm::kDhont: return "dhont";
+    case KappaForm::kDivergence: return "divergence";
+    case KappaForm::kConstant: break;
+  }
+  return "constant";
+}
+
+namespace {
+
+// Root of f on [a, b] with f(a), f(b) of opposite signs: bisection to the last bit (robust;
+// the cost is irrelevant next to a solve).
+template <class F>
+double bisect(F&& f, double a, double b) {
+  double fa = f(a);
+  for (int it = 0; it < 200; ++it) {
+    const double m = 0.5 * (a + b);
+    if (m <= std::min(a, b) || m >= std::max(a, b)) break;
+    const double fm = f(m);
+    if (fm == 0.0) return m;
+    if ((fm < 0.0) == (fa < 0.0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace
+
+double weightedArea(const FlowCurve& curve, const Gradient& gradient, double stress, double a,
+                    double b) {
+  // 8-point Gauss-Legendre on 64 panels: the integrand is smooth, the sum is exact to ~1e-14.
+  static constexpr std::array<double, 4> kX = {0.1834346424956498, 0.5255324099163290,
+                                               0.7966664774136267, 0.9602898564975363};
+  static constexpr std::array<double, 4> kW = {0.3626837833783620, 0.3137066458778873,
+                                               0.2223810344533745, 0.1012285362903763};
+  constexpr int kPanels = 64;
+  const double h = (b - a) / kPanels;
+  double sum = 0.0;
+  for (int p = 0; p < kPanels; ++p) {
+    const double c = a + (p + 0.5) * h;
+    for (std::size_t k = 0; k < kX.size(); ++k) {
+      for (double sgn : {-1.0, 1.0}) {
+        const double g = c + sgn * 0.5 * h * kX[k];
+        sum += kW[k] * (curve.stress(g) - stress) * gradient.areaWeight(g);
+      }
+    }
+  }
+  return sum * 0.5 * h;
+}
+
+std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gradient,
+                                     double rateHint) {
+  const auto [lo, hi] = curve.validRange();
+  const double scale = std::max(curve.rateScale(), std::abs(rateHint));
+  const double scanLo = std::max(lo, std::isfinite(lo) ? lo : -10.0 * scale);
+  const double scanHi = std::min(hi, 100.0 * scale);
+  // Linear and logarithmic samples, so that structure at very small rates (a regularized yield
+  // stress) is seen as well as structure at the curve's own scale.
+  std::vector<double> gs;
+  constexpr int kSamples = 4000;
+  for (int i = 0; i <= kSamples; ++i) gs.push_back(scanLo + (scanHi - scanLo) * i / kSamples);
+  if (scanHi > 0.0) {
+    const double logLo = std::log(std::max(scanLo, 0.0) > 0.0 ? scanLo : 1e-9 * scale);
+    const double logHi = std::log(scanHi);
+    for (int i = 0; i <= kSamples; ++i) gs.push_back(std::exp(logLo + (logHi - logLo) * i / kSamples));
+  }
+  std::sort(gs.begin(), gs.end());
+  gs.erase(std::unique(gs.begin(), gs.end()), gs.end());
+
+  // First local maximum, then the local minimum after it.
+  auto slope = [&](double g) { return curve.slope(g); };
+  double gMax = std::numeric_limits<double>::quiet_NaN();
+  double gMin = gMax;
+  for (std::size_t i = 1; i < gs.size(); ++i) {
+    const double s0 = slope(gs[i - 1]);
+    const double s1 = slope(gs[i]);
+    if (std::isnan(gMax)) {
+      if (s0 > 0.0 && s1 <= 0.0) gMax = bisect(slope, gs[i - 1], gs[i]);
+    } else if (s0 < 0.0 && s1 >= 0.0) {
+      gMin = bisect(slope, gs[i - 1], gs[i]);
+      break;
+    }
+  }
+  if (std::isnan(gMax) || std::isnan(gMin)) return std::nullopt;
+
+  const double sTop = curve.stress(gMax);
+  const double sBottom = std::max(curve.stress(gMin), curve.stress(scanLo));
+  auto lowRoot = [&](double s) {
+    return bisect([&](double g) { return curve.stress(g) - s; }, scanLo, gMax);
+  };
+  auto highRoot = [&](double s) -> double {
+    double b = std::max(2.0 * gMin, gMin + scale);
+    while (curve.stress(b) < s) {
+      if (b >= hi) return std::numeric_limits<double>::quiet_NaN();
+      b = std::min(hi, 2.0 * b);
+    }
+    return bisect([&](double g) { return curve.stress(g) - s; }, gMin, b);
+  };
+  auto area = [&](double s) {
+    const double gh = highRoot(s);
+    if (std::isnan(gh)) return -std::numeric_limits<double>::infinity();
+    return weightedArea(curve, gradient, s, lowRoot(s), gh);
+  };
+  // The area falls monotonically with the stress; a pair exists iff it changes sign.
+  const double aBottom = area(sBottom);
+  const double aTop = area(sTop);
+  if (!(aBottom > 0.0 && aTop < 0.0)) return std::nullopt;
+  const double s = bisect(area, sBottom, sTop);
+  Binodal b;
+  b.stress = s;
+  b.rateLow = lowRoot(s);
+  b.rateHigh = highRoot(s);
+  b.spinodalLow = gMax;
+  b.spinodalHigh = gMin;
+  return b;
+}
+
+}  // namespace rheoband::continuum

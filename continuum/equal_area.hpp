@@ -1,0 +1,30 @@
+#pragma once
+// The local stress-selection construction (research note 1.2): the two plateau rates g_low <
+// g_high with sigma_loc(g_low) = sigma_loc(g_high) = Sigma and a vanishing weighted area
+// integral_{g_low}^{g_high} [sigma_loc - Sigma] weight(g) dg. It seeds the Newton solve and
+// decides quickly whether a curve can band at all; the solvers never impose it.
+#include <optional>
+
+#include "continuum/flow_curve.hpp"
+#include "continuum/gradient.hpp"
+
+namespace rheoband::continuum {
+
+struct Binodal {
+  double stress = 0.0;       // selected stress of the construction
+  double rateLow = 0.0;      // g_low
+  double rateHigh = 0.0;     // g_high
+  double spinodalLow = 0.0;  // local maximum of sigma_loc
+  double spinodalHigh = 0.0; // local minimum of sigma_loc
+};
+
+// Empty when the curve has no decreasing part in the scanned range (monotonic: no banding) or
+// when no equal-area pair exists inside the curve's valid range. `rateHint` widens the scan.
+std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gradient,
+                                     double rateHint = 0.0);
+
+// Weighted area integral_{a}^{b} [sigma_loc(g) - stress] weight(g) dg (Gauss-Legendre panels).
+double weightedArea(const FlowCurve& curve, const Gradient& gradient, double stress, double a,
+                    double b);
+
+}  // namespace rheoband::continuum

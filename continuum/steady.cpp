@@ -1,0 +1,398 @@
+#include "continuum/steady.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <kinsol/kinsol.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include "continuum/profile_analysis.hpp"
+#include "continuum/stencil.hpp"
+#include "continuum/sundials_context.hpp"
+
+namespace rheoband::continuum {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+// The reduced problem: unknowns x = (u_1 .. u_{M-1}), u_0 = u_M = 0.
+struct HalfPeriod {
+  const StressStencil* stencil = nullptr;
+  int m = 0;
+  double h = 0.0;
+  double rate = 0.0;
+  std::vector<double> gExt;  // g_{-2} .. g_{M+1}
+  std::vector<double> s;
+  long jacobians = 0;
+
+  int reflect(int c) const { return c < 0 ? -c - 1 : (c >= m ? 2 * m - 1 - c : c); }
+  void fillRates(const double* x) {
+    for (int k = 0; k < m; ++k) {
+      const double uk = k == 0 ? 0.0 : x[k - 1];
+      const double uk1 = k == m - 1 ? 0.0 : x[k];
+      gExt[k + 2] = rate + (uk1 - uk) / h;
+    }
+    gExt[1] = gExt[2];
+    gExt[0] = gExt[3];
+    gExt[m + 2] = gExt[m + 1];
+    gExt[m + 3] = gExt[m];
+  }
+  void fillStresses() {
+    for (int k = 0; k < m; ++k) s[k] = stencil->stress(&gExt[k]);
+  }
+};
+
+int residualFn(N_Vector xv, N_Vector fv, void* data) {
+  auto& hp = *static_cast<HalfPeriod*>(data);
+  const double* x = N_VGetArrayPointer(xv);
+  double* f = N_VGetArrayPointer(fv);
+  hp.fillRates(x);
+  hp.fillStresses();
+  for (int j = 0; j < hp.m - 1; ++j) f[j] = hp.s[j + 1] - hp.s[j];
+  for (int j = 0; j < hp.m - 1; ++j) {
+    if (!std::isfinite(f[j])) return 1;  // recoverable: KINSOL shortens the step
+  }
+  return 0;
+}
+
+int jacobianFn(N_Vector xv, N_Vector /*fv*/, SUNMatrix jac, void* data, N_Vector, N_Vector) {
+  auto& hp = *static_cast<HalfPeriod*>(data);
+  ++hp.jacobians;
+  hp.fillRates(N_VGetArrayPointer(xv));
+  SUNMatZero(jac);
+  const int n = hp.m - 1;
+  for (int j = 0; j < n; ++j) {
+    for (int side = 0; side < 2; ++side) {
+      const int k = j + 1 - side;
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const auto d = hp.stencil->jacobian(&hp.gExt[k]);
+      for (int o = -2; o <= 2; ++o) {
+        const int c = hp.reflect(k + o);
+        const double coef = sign * d[o + 2] / hp.h;
+        // g_c = rate + (u_{c+1} - u_c)/h; x index of u_i is i - 1.
+        if (c + 1 <= n) SM_ELEMENT_B(jac, j, c) += coef;
+        if (c >= 1) SM_ELEMENT_B(jac, j, c - 1) -= coef;
+      }
+    }
+  }
+  return 0;
+}
+
+void silentErrors(int, const char*, const char*, char*, void*) {}
+
+SteadyResult homogeneous(const SteadyProblem& p, const std::string& why) {
+  SteadyResult r;
+  r.banded = false;
+  r.converged = true;
+  r.message = why;
+  r.rate = p.rate;
+  r.selectedStress = p.curve->stress(p.rate);
+  r.rateLow = r.rateHigh = p.rate;
+  return r;
+}
+
+double widthGuess(const SteadyProblem& p, const Binodal& b) {
+  const auto xi = [&](double g) {
+    return std::sqrt(p.gradient.kappa(g) / std::max(p.curve->slope(g), 1e-300));
+  };
+  return xi(b.rateLow) + xi(b.rateHigh);
+}
+
+}  // namespace
+
+void validateProblem(const SteadyProblem& p) {
+  if (!p.curve) throw std::invalid_argument("continuum.flow_curve is missing");
+  if (!(p.height > 0.0) || !std::isfinite(p.height)) {
+    throw std::invalid_argument("scene key continuum.height = " + num(p.height) +
+                                " is outside the allowed range (0, inf)");
+  }
+  if (!(p.gradient.kappa0 > 0.0) || !std::isfinite(p.gradient.kappa0)) {
+    throw std::invalid_argument("scene key continuum.kappa = " + num(p.gradient.kappa0) +
+                                " is outside the allowed range (0, inf)");
+  }
+  const auto [lo, hi] = p.curve->validRange();
+  if (!(p.rate >= lo && p.rate <= hi)) {
+    throw std::invalid_argument("scene key continuum.rate = " + num(p.rate) +
+                                " is outside the flow curve's data range [" + num(lo) + ", " +
+                                num(hi) + "]");
+  }
+  if (!(p.gradient.kappa(p.rate) > 0.0)) {
+    throw std::invalid_argument("scene key continuum.kappa_slope = " + num(p.gradient.kappaSlope) +
+                                " makes kappa(g) <= 0 at g = " + num(p.rate) +
+                                "; kappa(g) = kappa (1 + kappa_slope g) must stay positive");
+  }
+}
+
+SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
+                         const std::vector<double>* initialHalfRates) {
+  const auto start = std::chrono::steady_clock::now();
+  validateProblem(p);
+  if (opt.bandPairs < 1) {
+    throw std::invalid_argument("continuum.band_pairs = " + std::to_string(opt.bandPairs) +
+                                " is outside the allowed range [1, inf)");
+  }
+  const auto binodal = equalAreaPair(*p.curve, p.gradient, p.rate);
+  if (!binodal) {
+    return homogeneous(p, "no banding: the flow curve has no equal-area pair (monotonic in the "
+                          "scanned range); the flow is homogeneous");
+  }
+  for (double g : {binodal->rateLow, binodal->rateHigh}) {
+    if (!(p.gradient.kappa(g) > 0.0)) {
+      throw std::invalid_argument("scene key continuum.kappa_slope = " +
+                                  num(p.gradient.kappaSlope) + " makes kappa(g) <= 0 at g = " +
+                                  num(g) + " inside the banding range");
+    }
+  }
+  if (!(p.rate > binodal->rateLow && p.rate < binodal->rateHigh)) {
+    auto r = homogeneous(p, "no banding: the rate " + num(p.rate) +
+                                " is outside the binodal (" + num(binodal->rateLow) + ", " +
+                                num(binodal->rateHigh) + "); the flow is homogeneous");
+    r.construction = binodal;
+    r.fractionHigh = r.fractionHighLever = p.rate >= binodal->rateHigh ? 1.0 : 0.0;
+    return r;
+  }
+
+  const double halfPeriod = p.height / (2.0 * opt.bandPairs);
+  const double w0 = widthGuess(p, *binodal);
+  int m = opt.cells > 0 ? opt.cells / (2 * opt.bandPairs)
+                        : static_cast<int>(std::ceil(halfPeriod / w0 * opt.cellsPerWidth));
+  if (m < 8) {
+    throw std::invalid_argument("continuum.cells = " + std::to_string(opt.cells) +
+                                " is too few: need at least 16 per band pair");
+  }
+  if (initialHalfRates && static_cast<int>(initialHalfRates->size()) != m) initialHalfRates = nullptr;
+  const double h = halfPeriod / m;
+
+  SteadyResult r;
+  r.rate = p.rate;
+  r.construction = binodal;
+  r.cells = 2 * opt.bandPairs * m;
+
+  StressStencil stencil(*p.curve, p.gradient, h);
+  HalfPeriod hp;
+  hp.stencil = &stencil;
+  hp.m = m;
+  hp.h = h;
+  hp.rate = p.rate;
+  hp.gExt.assign(m + 4, p.rate);
+  hp.s.assign(m, 0.0);
+
+  // Initial guess: lever rule and tanh, fast band at the left wall.
+  std::vector<double> g0(m);
+  if (initialHalfRates) {
+    g0 = *initialHalfRates;
+  } else {
+    const double gl = binodal->rateLow, gh = binodal->rateHigh;
+    const double y0 = (p.rate - gl) / (gh - gl) * halfPeriod;
+    for (int k = 0; k < m; ++k) {
+      const double y = (k + 0.5) * h;
+      g0[k] = 0.5 * (gl + gh) + 0.5 * (gh - gl) * std::tanh((y0 - y) / w0);
+    }
+  }
+  double mean = 0.0;
+  for (double v : g0) mean += v / m;
+  detail::Context ctx;
+  const sunindextype n = m - 1;
+  detail::Vector x(N_VNew_Serial(n, ctx));
+  detail::Vector uScale(N_VNew_Serial(n, ctx));
+  detail::Vector fScale(N_VNew_Serial(n, ctx));
+  {
+    double* xd = N_VGetArrayPointer(x.get());
+    double u = 0.0;
+    for (int k = 0; k < m - 1; ++k) {
+      u += h * (g0[k] - mean);
+      xd[k] = u;
+    }
+  }
+  const double deltaG = binodal->rateHigh - binodal->rateLow;
+  const double stressScale =
+      std::max({std::abs(binodal->stress),
+                p.curve->stress(binodal->spinodalLow) - p.curve->stress(binodal->spinodalHigh),
+                1e-300});
+  N_VConst(1.0 / (deltaG * halfPeriod), uScale.get());
+  N_VConst(1.0 / stressScale, fScale.get());
+  // The cell stress carries kappa/h^2 times the rates: its round-off bounds the attainable
+  // residual.
+  const double kappaMax =
+      std::max(p.gradient.kappa(binodal->rateLow), p.gradient.kappa(binodal->rateHigh));
+  // The rates are differences of u over h, so an error eps |u| in u becomes eps |u| / h in g and
+  // 6 kappa eps |u| / h^3 in the stress.
+  const double uMax = 0.25 * deltaG * halfPeriod;
+  const double gMax = std::max(std::abs(binodal->rateHigh), std::abs(binodal->rateLow));
+  const double roundOff = 8.0 * std::numeric_limits<double>::epsilon() *
+                          (stressScale + 6.0 * kappaMax / (h * h) * (gMax + uMax / h)) /
+                          stressScale;
+  const double ftol = std::max(opt.tolerance, roundOff);
+
+  void* kin = KINCreate(ctx);
+  struct KinDeleter {
+    void* mem;
+    ~KinDeleter() { KINFree(&mem); }
+  } kinGuard{kin};
+  detail::Matrix jac(SUNBandMatrix(n, 3, 3, ctx));
+  detail::LinearSolver ls(SUNLinSol_Band(x.get(), jac.get(), ctx));
+  detail::check(KINInit(kin, residualFn, x.get()), "KINInit");
+  detail::check(KINSetUserData(kin, &hp), "KINSetUserData");
+  detail::check(KINSetLinearSolver(kin, ls.get(), jac.get()), "KINSetLinearSolver");
+  detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
+  detail::check(KINSetErrHandlerFn(kin, silentErrors, nullptr), "KINSetErrHandlerFn");
+  detail::check(KINSetFuncNormTol(kin, ftol), "KINSetFuncNormTol");
+  detail::check(KINSetScaledStepTol(kin, 1e-15), "KINSetScaledStepTol");
+  detail::check(KINSetMaxSetupCalls(kin, 1), "KINSetMaxSetupCalls");  // full Newton
+  detail::check(KINSetNumMaxIters(kin, opt.maxIterations), "KINSetNumMaxIters");
+  const int flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
+  long iters = 0, fevals = 0;
+  KINGetNumNonlinSolvIters(kin, &iters);
+  KINGetNumFuncEvals(kin, &fevals);
+  r.newtonIterations = iters;
+  r.functionEvaluations = fevals;
+  r.jacobianEvaluations = hp.jacobians;
+
+  // Final state.
+  hp.fillRates(N_VGetArrayPointer(x.get()));
+  hp.fillStresses();
+  double maxF = 0.0;
+  for (int j = 0; j < m - 1; ++j) maxF = std::max(maxF, std::abs(hp.s[j + 1] - hp.s[j]));
+  r.residual = maxF / stressScale;
+  double sMean = 0.0;
+  for (double v : hp.s) sMean += v / m;
+  const auto [sMin, sMax] = std::minmax_element(hp.s.begin(), hp.s.end());
+  r.selectedStress = sMean;
+  r.stressSpread = *sMax - *sMin;
+  r.halfRates.assign(hp.gExt.begin() + 2, hp.gExt.begin() + 2 + m);
+  r.converged = r.residual <= 10.0 * ftol;
+  if (!r.converged) {
+    r.message = "Newton (KINSOL flag " + std::to_string(flag) + ") did not converge: residual " +
+                num(r.residual) + " after " + std::to_string(iters) + " iterations";
+  }
+
+  const HalfProfile a = analyzeHalfPeriod(r.halfRates, h);
+  r.rateLow = a.rateLow;
+  r.rateHigh = a.rateHigh;
+  r.interfaceWidth = a.width;
+  r.slopeWidth = a.slopeWidth;
+  r.banded = r.converged && a.amplitude > 1e-6 * deltaG;
+  if (r.converged && !r.banded) {
+    r.message = "no banding: Newton converged to the homogeneous state (box too small for an "
+                "interface pair, or the rate too close to the binodal: the banded branch ended)";
+  }
+  r.fractionHigh = a.fastLeft ? a.interface / halfPeriod : 1.0 - a.interface / halfPeriod;
+  r.fractionHighLever = (p.rate - a.rateLow) / (a.rateHigh - a.rateLow);
+  if (!r.banded) r.fractionHigh = r.fractionHighLever = p.rate >= 0.5 * (binodal->rateLow + binodal->rateHigh) ? 1.0 : 0.0;
+  r.cellsPerWidth = (r.banded ? r.interfaceWidth : w0) / h;
+  if (r.cellsPerWidth < 4.0) {
+    r.warnings.push_back("the interface is only " + num(r.cellsPerWidth) +
+                         " cells wide (w/h < 4): the answer is grid dependent; refine "
+                         "continuum.cells");
+  }
+  // Unfold to the full period: mirror, then repeat.
+  const int full = 2 * opt.bandPairs * m;
+  r.y.resize(full);
+  r.g.resize(full);
+  for (int j = 0; j < full; ++j) {
+    const int q = j % (2 * m);
+    r.y[j] = (j + 0.5) * h;
+    r.g[j] = q < m ? r.halfRates[m - 1 - q] : r.halfRates[q - m];
+  }
+  if (r.banded) {
+    for (int pair = 0; pair < opt.bandPairs; ++pair) {
+      r.interfaces.push_back(pair * 2.0 * halfPeriod + halfPeriod - a.interface);
+      r.interfaces.push_back(pair * 2.0 * halfPeriod + halfPeriod + a.interface);
+    }
+  }
+  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+namespace {
+
+// The previous half-period profile with its interface moved by the lever rule.
+std::vector<double> shiftedGuess(const SteadyResult& prev, double newRate) {
+  const auto& g = prev.halfRates;
+  const int m = static_cast<int>(g.size());
+  const double shift = (newRate - prev.rate) / (prev.rateHigh - prev.rateLow) * m;  // in cells
+  std::vector<double> out(m);
+  for (int k = 0; k < m; ++k) {
+    const double src = std::clamp(k - shift, 0.0, m - 1.0);
+    const int i0 = std::min(static_cast<int>(src), m - 2);
+    const double t = src - i0;
+    out[k] = (1.0 - t) * g[i0] + t * g[i0 + 1];
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<SteadyResult> solveSteadySweep(const SteadyProblem& problem,
+                                           const std::vector<double>& rates,
+                                           const SteadyOptions& options) {
+  std::vector<SteadyResult> results(rates.size());
+  SteadyProblem p = problem;
+  for (double rate : rates) {
+    p.rate = rate;
+    validateProblem(p);
+  }
+  const auto binodal = equalAreaPair(*problem.curve, problem.gradient,
+                                     rates.empty() ? 0.0 : rates.front());
+  const double mid = binodal ? 0.5 * (binodal->rateLow + binodal->rateHigh) : 0.0;
+  std::vector<std::size_t> below, above;
+  for (std::size_t i = 0; i < rates.size(); ++i) (rates[i] < mid ? below : above).push_back(i);
+  std::sort(below.begin(), below.end(), [&](auto a, auto b) { return rates[a] > rates[b]; });
+  std::sort(above.begin(), above.end(), [&](auto a, auto b) { return rates[a] < rates[b]; });
+  for (const auto* chain : {&below, &above}) {
+    std::optional<SteadyResult> last;
+    for (std::size_t idx : *chain) {
+      p.rate = rates[idx];
+      SteadyResult r;
+      if (last) {
+        const auto guess = shiftedGuess(*last, p.rate);
+        r = solveSteady(p, options, &guess);
+        if (r.banded) r.message = "banded state reached by continuation in the rate";
+      }
+      if (!r.banded) r = solveSteady(p, options);
+      if (!r.banded && last && r.construction && p.rate > r.construction->rateLow &&
+          p.rate < r.construction->rateHigh) {
+        // Walk from the last banded state in halving steps.
+        SteadyResult cur = *last;
+        double step = p.rate - cur.rate;
+        int halvings = 0;
+        while (std::abs(p.rate - cur.rate) > 0.0 && halvings < 8) {
+          SteadyProblem q = p;
+          q.rate = std::abs(step) >= std::abs(p.rate - cur.rate) ? p.rate : cur.rate + step;
+          const auto guess = shiftedGuess(cur, q.rate);
+          SteadyResult next = solveSteady(q, options, &guess);
+          if (next.banded) {
+            next.newtonIterations += cur.rate == last->rate ? 0 : cur.newtonIterations;
+            cur = next;
+          } else {
+            step *= 0.5;
+            ++halvings;
+          }
+        }
+        if (cur.rate == p.rate && cur.banded) {
+          cur.message = "banded state reached by continuation in the rate";
+          r = cur;
+        } else {
+          r.message = "the banded branch ended between rate " + num(cur.rate) + " and " +
+                      num(p.rate) + " (continuation failed; " + r.message + ")";
+        }
+      }
+      if (r.banded) last = r;
+      results[idx] = std::move(r);
+    }
+  }
+  return results;
+}
+
+}  // namespace rheoband::continuum

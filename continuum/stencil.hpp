@@ -1,0 +1,64 @@
+#pragma once
+// Fourth-order cell stresses s_i = sigma_loc(g_i) - [gradient term]_i on a uniform grid, shared
+// by every solver. g holds point values at cell centres with two ghost cells on each side (the
+// caller fills them: reflection for the half-period problem, wrap-around when periodic).
+#include <array>
+
+#include "continuum/flow_curve.hpp"
+#include "continuum/gradient.hpp"
+
+namespace rheoband::continuum {
+
+class StressStencil {
+ public:
+  static constexpr int kHalfWidth = 2;
+  StressStencil(const FlowCurve& curve, const Gradient& gradient, double h)
+      : curve_(curve), gradient_(gradient), h_(h) {}
+
+  // gExt points at g_{i-2}: s_i from gExt[0..4].
+  double stress(const double* gExt) const {
+    const double g = gExt[2];
+    const double d2 = secondDerivative(gExt);
+    double s = curve_.stress(g) - gradient_.kappa(g) * d2;
+    if (gradient_.form == KappaForm::kDivergence) {
+      const double d1 = firstDerivative(gExt);
+      s -= gradient_.kappaPrime(g) * d1 * d1;
+    }
+    return s;
+  }
+  // d s_i / d g_{i+o}, o = -2..2, into d[o+2].
+  std::array<double, 5> jacobian(const double* gExt) const {
+    const double g = gExt[2];
+    const double kap = gradient_.kappa(g);
+    const double kp = gradient_.kappaPrime(g);
+    std::array<double, 5> d{};
+    for (int o = 0; o < 5; ++o) d[o] = -kap * kD2[o] / (h_ * h_);
+    d[2] += curve_.slope(g) - kp * secondDerivative(gExt);
+    if (gradient_.form == KappaForm::kDivergence) {
+      const double d1 = firstDerivative(gExt);
+      for (int o = 0; o < 5; ++o) d[o] -= 2.0 * kp * d1 * kD1[o] / h_;
+    }
+    return d;
+  }
+  double secondDerivative(const double* gExt) const {
+    double s = 0.0;
+    for (int o = 0; o < 5; ++o) s += kD2[o] * gExt[o];
+    return s / (h_ * h_);
+  }
+  double firstDerivative(const double* gExt) const {
+    double s = 0.0;
+    for (int o = 0; o < 5; ++o) s += kD1[o] * gExt[o];
+    return s / h_;
+  }
+  double h() const { return h_; }
+
+ private:
+  static constexpr std::array<double, 5> kD2 = {-1.0 / 12, 16.0 / 12, -30.0 / 12, 16.0 / 12,
+                                                -1.0 / 12};
+  static constexpr std::array<double, 5> kD1 = {1.0 / 12, -8.0 / 12, 0.0, 8.0 / 12, -1.0 / 12};
+  const FlowCurve& curve_;
+  const Gradient& gradient_;
+  double h_;
+};
+
+}  // namespace rheoband::continuum

@@ -1,0 +1,2 @@
+add_rheoband_test(continuum_flow_curve_test SOURCES flow_curve_test.cpp LIBS rheoband_continuum)
+add_rheoband_test(continuum_steady_test SOURCES steady_test.cpp LIBS rheoband_continuum)
