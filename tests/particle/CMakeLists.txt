@@ -1,0 +1,5 @@
+add_rheoband_test(test_particle_potential SOURCES test_potential.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_dynamics SOURCES test_dynamics.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_lees_edwards SOURCES test_lees_edwards.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_neighbor_list SOURCES test_neighbor_list.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_reproducibility SOURCES test_reproducibility.cpp LIBS rheoband_particle)

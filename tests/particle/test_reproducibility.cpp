@@ -1,0 +1,93 @@
+// Same scene and seed, same numbers: with 1 and 2 threads, and after a kill and a restart from
+// the last checkpoint.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <omp.h>
+
+#include "particle/shear_run.hpp"
+
+using namespace rheoband::particle;
+
+namespace {
+
+SystemParams system() {
+  SystemParams p;
+  p.n = 800;
+  p.phi = 0.78;
+  p.u = 0.05;
+  p.damping = 1.0;
+  p.seed = 5;
+  p.relaxSteps = 200;
+  return p;
+}
+
+ShearRunOptions options() {
+  ShearRunOptions o;
+  o.stages = {{0.01, 0.2, 0.5}, {0.004, 0.0, 0.2}};  // a two-rate ramp
+  o.progress = false;
+  o.sampleEvery = 25;
+  return o;
+}
+
+void expectIdentical(const ShearRunResult& a, const ShearRunResult& b) {
+  ASSERT_EQ(a.finalState.size(), b.finalState.size());
+  for (std::size_t i = 0; i < a.finalState.size(); ++i) {
+    ASSERT_EQ(a.finalState.x[i], b.finalState.x[i]) << i;
+    ASSERT_EQ(a.finalState.y[i], b.finalState.y[i]) << i;
+    ASSERT_EQ(a.finalState.vx[i], b.finalState.vx[i]) << i;
+    ASSERT_EQ(a.finalState.vy[i], b.finalState.vy[i]) << i;
+  }
+  ASSERT_EQ(a.series.size(), b.series.size());
+  for (std::size_t k = 0; k < a.series.values.size(); ++k) {
+    EXPECT_EQ(a.series.values[k], b.series.values[k]) << a.series.names[k];
+  }
+  for (std::size_t s = 0; s < a.stages.size(); ++s) {
+    EXPECT_EQ(a.stages[s].means.at("stress_xy").mean, b.stages[s].means.at("stress_xy").mean);
+  }
+}
+
+}  // namespace
+
+TEST(Reproducibility, OneAndTwoThreadsGiveIdenticalRuns) {
+  IntegratorParams ip;
+  omp_set_num_threads(1);
+  const auto one = runShear(system(), ip, options());
+  omp_set_num_threads(2);
+  const auto two = runShear(system(), ip, options());
+  expectIdentical(one, two);
+}
+
+TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
+  IntegratorParams ip;
+  const auto dir = std::filesystem::temp_directory_path() / "rheoband_restart_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto full = runShear(system(), ip, options());
+
+  ShearRunOptions killed = options();
+  killed.checkpointPath = (dir / "checkpoint.bin").string();
+  killed.checkpointEverySteps = 700;
+  killed.checkpointSeconds = 1e9;
+  killed.scene = "test scene";
+  killed.stopAfterSteps = 2950;  // in the first stage; the last checkpoint is at step 2800
+  const auto partial = runShear(system(), ip, killed);
+  ASSERT_TRUE(partial.stopped);
+  ASSERT_TRUE(std::filesystem::exists(killed.checkpointPath));
+
+  ShearRunOptions resume = killed;
+  resume.stopAfterSteps = 0;
+  const auto resumed = runShear(system(), ip, resume);
+  EXPECT_TRUE(resumed.resumed);
+  expectIdentical(full, resumed);
+  EXPECT_FALSE(std::filesystem::exists(killed.checkpointPath));  // removed at the end
+
+  // a checkpoint of another scene is refused, not silently used
+  killed.stopAfterSteps = 800;
+  runShear(system(), ip, killed);
+  ShearRunOptions other = killed;
+  other.scene = "another scene";
+  EXPECT_THROW(runShear(system(), ip, other), std::invalid_argument);
+  std::filesystem::remove_all(dir);
+}
