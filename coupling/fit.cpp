@@ -399,7 +399,7 @@ VectorXd flooredSem(const std::vector<FlowPoint>& points, double semFloorRelativ
   VectorXd s(static_cast<Eigen::Index>(points.size()));
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double floor =
-        semFloorRelative * std::max(std::abs(points[i].stress), 1e-3 * sMax);
+        semFloorRelative * std::max(std::abs(points[i].stress), 1e-9 * sMax);
     s(static_cast<Eigen::Index>(i)) = std::max(points[i].sem, floor);
     if (!(s(static_cast<Eigen::Index>(i)) > 0.0))
       throw std::invalid_argument(fmt::format(

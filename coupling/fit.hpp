@@ -20,7 +20,7 @@ namespace rheoband::coupling {
 
 struct FitOptions {
   std::vector<std::string> models = flowModelNames();
-  // Each standard error is raised to at least this fraction of |stress| (and of 1e-3 max|stress|):
+  // Each standard error is raised to at least this fraction of max(|stress|, 1e-9 max|stress|):
   // block-average errors below 0.1 % are not credible and zeros would give infinite weights.
   double semFloorRelative = 1e-3;
   bool scaleCovariance = false;  // multiply (J^T W J)^-1 by the reduced chi-squared
