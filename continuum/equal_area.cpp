@@ -76,8 +76,11 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
                                      double rateHint) {
   const auto [lo, hi] = curve.validRange();
   const double scale = std::max(curve.rateScale(), std::abs(rateHint));
-  const double scanLo = std::max(lo, std::isfinite(lo) ? lo : -10.0 * scale);
-  const double scanHi = std::min(hi, 100.0 * scale);
+  // A fitted curve is trusted on its data range, but its equal-area roots may lie somewhat
+  // outside it (the caller warns): scan a decade beyond each end.
+  const double scanLo = std::isfinite(lo) ? (lo > 0.0 ? 0.1 * lo : lo) : -10.0 * scale;
+  const double scanHi = std::isfinite(hi) ? 10.0 * hi : 100.0 * scale;
+  const double rootHi = std::isfinite(hi) ? 10.0 * hi : hi;
   // Linear and logarithmic samples, so that structure at very small rates (a regularized yield
   // stress) is seen as well as structure at the curve's own scale.
   std::vector<double> gs;
@@ -115,8 +118,8 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
   auto highRoot = [&](double s) -> double {
     double b = std::max(2.0 * gMin, gMin + scale);
     while (curve.stress(b) < s) {
-      if (b >= hi) return std::numeric_limits<double>::quiet_NaN();
-      b = std::min(hi, 2.0 * b);
+      if (b >= rootHi) return std::numeric_limits<double>::quiet_NaN();
+      b = std::min(rootHi, 2.0 * b);
     }
     return bisect([&](double g) { return curve.stress(g) - s; }, gMin, b);
   };

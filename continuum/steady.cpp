@@ -163,6 +163,17 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     return r;
   }
 
+  std::vector<std::string> rangeWarnings;
+  {
+    const auto [lo, hi] = p.curve->validRange();
+    for (double g : {binodal->rateLow, binodal->rateHigh}) {
+      if (g < lo || g > hi) {
+        rangeWarnings.push_back("the plateau rate " + num(g) +
+                                " lies outside the flow curve's data range [" + num(lo) + ", " +
+                                num(hi) + "]: the prediction extrapolates the fit");
+      }
+    }
+  }
   const double halfPeriod = p.height / (2.0 * opt.bandPairs);
   const double w0 = widthGuess(p, *binodal);
   int m = opt.cells > 0 ? opt.cells / (2 * opt.bandPairs)
@@ -178,6 +189,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   r.rate = p.rate;
   r.construction = binodal;
   r.cells = 2 * opt.bandPairs * m;
+  r.warnings = rangeWarnings;
 
   StressStencil stencil(*p.curve, p.gradient, h);
   HalfPeriod hp;

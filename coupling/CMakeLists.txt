@@ -17,3 +17,8 @@ target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::Op
 # Constitutive fits of flow curves (coupling/fit*.cpp) and `rheoband fit`.
 target_sources(rheoband_coupling PRIVATE fit.cpp fit_models.cpp)
 target_sources(rheoband PRIVATE cli/cmd_fit.cpp)
+
+# Continuum prediction (coupling/continuum_scene.cpp) and `rheoband predict`.
+target_sources(rheoband_coupling PRIVATE continuum_scene.cpp)
+target_sources(rheoband PRIVATE cli/cmd_predict.cpp)
+target_link_libraries(rheoband PRIVATE HDF5::HDF5)

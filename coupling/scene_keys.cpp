@@ -18,7 +18,16 @@ const std::set<std::string>& knownSceneKeys() {
       "output.checkpoint_every", "output.checkpoint_seconds", "output.progress",
       // continuum solver (continuum/)
       "continuum.height", "continuum.rate", "continuum.rates", "continuum.kappa",
-      "continuum.cells", "continuum.flow_curve.*", "continuum.*",
+      "continuum.kappa_form", "continuum.kappa_slope", "continuum.cells",
+      "continuum.cells_per_width", "continuum.band_pairs", "continuum.tolerance",
+      "continuum.flow_curve.model", "continuum.flow_curve.file",
+      // flow-curve parameters (continuum/flow_curve.hpp, flowCurveModels())
+      "continuum.flow_curve.sigma_star", "continuum.flow_curve.a", "continuum.flow_curve.delta",
+      "continuum.flow_curve.g_m", "continuum.flow_curve.eta", "continuum.flow_curve.A",
+      "continuum.flow_curve.g0", "continuum.flow_curve.sigma_y", "continuum.flow_curve.k",
+      "continuum.flow_curve.n", "continuum.flow_curve.regularization",
+      "continuum.flow_curve.overshoot", "continuum.flow_curve.g_c", "continuum.flow_curve.B",
+      "continuum.flow_curve.sigma_a", "continuum.flow_curve.tau_a", "continuum.flow_curve.m",
       // coupling steps
       "fit.*", "predict.*", "band.*", "compare.*", "pipeline.*", "observables.*", "ramp.*",
   };

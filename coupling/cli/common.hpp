@@ -25,5 +25,6 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 // process exit status; std::invalid_argument from anywhere becomes a one-line error and exit 2.
 void registerShear(CLI::App& app);
 void registerFit(CLI::App& app);
+void registerPredict(CLI::App& app);
 
 }  // namespace rheoband::cli

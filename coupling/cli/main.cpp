@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);
   rheoband::cli::registerFit(app);
+  rheoband::cli::registerPredict(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

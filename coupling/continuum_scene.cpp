@@ -1,0 +1,189 @@
+#include "coupling/continuum_scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <set>
+#include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "coupling/fit.hpp"
+
+namespace rheoband::coupling {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A coupling fit seen through the continuum interface.
+class FitFlowCurve final : public continuum::FlowCurve {
+ public:
+  explicit FitFlowCurve(std::unique_ptr<FittedCurve> fit) : fit_(std::move(fit)) {}
+  double stress(double g) const override { return fit_->stress(g); }
+  double slope(double g) const override { return fit_->slope(g); }
+  std::string name() const override { return fit_->model(); }
+  std::map<std::string, double> parameters() const override {
+    std::map<std::string, double> p;
+    const auto names = fit_->parameterNames();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      p[names[k]] = fit_->parameters()(static_cast<Eigen::Index>(k));
+    }
+    return p;
+  }
+
+ private:
+  std::unique_ptr<FittedCurve> fit_;
+};
+
+bool isFitModel(const std::string& model) {
+  for (const auto& name : flowModelNames()) {
+    if (name == model) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  const std::string file =
+      fs::is_directory(path) ? (fs::path(path) / "flow_curve.json").string() : path;
+  const Json j = readJsonFile(file);
+  if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) {
+    throw std::invalid_argument(fmt::format("flow-curve file '{}' has no string 'model'", file));
+  }
+  const std::string model = j["model"].get<std::string>();
+  std::shared_ptr<const continuum::FlowCurve> curve;
+  if (isFitModel(model)) {
+    curve = std::make_shared<FitFlowCurve>(loadFittedCurve(file));
+  } else {
+    if (!j.contains("parameters") || !j["parameters"].is_object()) {
+      throw std::invalid_argument(fmt::format("flow-curve file '{}' has no object 'parameters'", file));
+    }
+    std::map<std::string, double> p;
+    for (const auto& [k, v] : j["parameters"].items()) {
+      if (!v.is_number()) {
+        throw std::invalid_argument(
+            fmt::format("flow-curve file '{}': parameters.{} = {} is not a number", file, k, v.dump()));
+      }
+      p[k] = v.get<double>();
+    }
+    curve = continuum::makeFlowCurve(model, p, fmt::format("flow-curve file '{}': parameters", file));
+  }
+  if (j.contains("rate_range")) {
+    const Json& r = j["rate_range"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+        !(r[0].get<double>() < r[1].get<double>())) {
+      throw std::invalid_argument(
+          fmt::format("flow-curve file '{}': rate_range = {} must be [low, high] with low < high",
+                      file, r.dump()));
+    }
+    curve = std::make_shared<continuum::RangedCurve>(curve, r[0].get<double>(), r[1].get<double>());
+  }
+  return curve;
+}
+
+const std::vector<std::string>& continuumSceneKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {
+        "continuum.height",        "continuum.rate",       "continuum.rates",
+        "continuum.kappa",         "continuum.kappa_form", "continuum.kappa_slope",
+        "continuum.cells",         "continuum.cells_per_width", "continuum.band_pairs",
+        "continuum.tolerance",     "continuum.flow_curve.model", "continuum.flow_curve.file",
+    };
+    std::set<std::string> params;
+    for (const auto& [model, list] : continuum::flowCurveModels()) {
+      for (const auto& p : list) params.insert(p.name);
+    }
+    for (const auto& p : params) k.push_back("continuum.flow_curve." + p);
+    return k;
+  }();
+  return keys;
+}
+
+ContinuumScene readContinuumScene(const Scene& scene) {
+  ContinuumScene cs;
+  auto& p = cs.problem;
+  p.height = scene.real("continuum.height", above(0.0));
+  p.gradient.kappa0 = scene.real("continuum.kappa", above(0.0));
+  p.gradient.form = continuum::kappaFormFromName(scene.string(
+      "continuum.kappa_form", "constant", {"constant", "dhont", "divergence"}));
+  p.gradient.kappaSlope = scene.real("continuum.kappa_slope", 0.0, Range{-kInf, kInf});
+  if (scene.has("continuum.rates") && scene.has("continuum.rate")) {
+    throw std::invalid_argument(
+        "scene keys continuum.rate and continuum.rates are both set: give one of them");
+  }
+  if (scene.has("continuum.rates")) {
+    cs.rates = scene.realList("continuum.rates", Range{-kInf, kInf});
+  } else {
+    cs.rates = {scene.real("continuum.rate", Range{-kInf, kInf})};
+  }
+  cs.options.cells = static_cast<int>(scene.integer("continuum.cells", 0, closed(0, 1e8)));
+  if (cs.options.cells != 0 && cs.options.cells < 16) {
+    throw std::invalid_argument(fmt::format(
+        "scene key continuum.cells = {} is outside the allowed range: 0 (automatic) or [16, 1e8]",
+        cs.options.cells));
+  }
+  cs.options.cellsPerWidth = scene.real("continuum.cells_per_width", 12.0, closed(2.0, 1e4));
+  cs.options.bandPairs = static_cast<int>(scene.integer("continuum.band_pairs", 1, closed(1, 1000)));
+  cs.options.tolerance = scene.real("continuum.tolerance", 1e-12, closed(1e-16, 1e-2));
+
+  const bool hasFile = scene.has("continuum.flow_curve.file");
+  const bool hasModel = scene.has("continuum.flow_curve.model");
+  if (hasFile == hasModel) {
+    throw std::invalid_argument(
+        "scene table continuum.flow_curve needs exactly one of model (an analytic curve: " 
+        "cubic, bump, herschel_bulkley, bagnold, composite) or file (a fit's flow_curve.json)");
+  }
+  if (hasFile) {
+    const std::string file = scene.string("continuum.flow_curve.file", "");
+    const auto* table = scene.table().at_path("continuum.flow_curve").as_table();
+    if (table != nullptr && table->size() > 1) {
+      throw std::invalid_argument(
+          "scene table continuum.flow_curve has file and parameters: the parameters come from the file");
+    }
+    // A relative path is relative to the scene file.
+    std::filesystem::path path(file);
+    if (path.is_relative() && scene.origin() != "scene" &&
+        std::filesystem::exists(std::filesystem::path(scene.origin()).parent_path() / path)) {
+      path = std::filesystem::path(scene.origin()).parent_path() / path;
+    }
+    p.curve = loadFlowCurveFile(path.string());
+    cs.curveSource = path.string();
+  } else {
+    const std::string model = scene.string("continuum.flow_curve.model", "");
+    std::map<std::string, double> params;
+    if (const auto* table = scene.table().at_path("continuum.flow_curve").as_table()) {
+      for (const auto& [k, v] : *table) {
+        const std::string key(k.str());
+        if (key == "model") continue;
+        params[key] = scene.real("continuum.flow_curve." + key, Range{-kInf, kInf});
+      }
+    }
+    p.curve = continuum::makeFlowCurve(model, params, "scene key continuum.flow_curve");
+  }
+  p.rate = cs.rates.front();
+  for (double rate : cs.rates) {
+    continuum::SteadyProblem q = p;
+    q.rate = rate;
+    continuum::validateProblem(q);
+  }
+  return cs;
+}
+
+Json continuumCurveJson(const continuum::FlowCurve& curve) {
+  Json j;
+  j["model"] = curve.name();
+  Json params = Json::object();
+  for (const auto& [k, v] : curve.parameters()) params[k] = v;
+  j["parameters"] = params;
+  const auto [lo, hi] = curve.validRange();
+  j["rate_range"] = {std::isfinite(lo) ? Json(lo) : Json(nullptr),
+                     std::isfinite(hi) ? Json(hi) : Json(nullptr)};
+  return j;
+}
+
+}  // namespace rheoband::coupling
