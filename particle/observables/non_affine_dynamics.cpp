@@ -1,0 +1,182 @@
+#include "particle/observables/non_affine_dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace rheoband::particle {
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// Least-squares slope of y against x.
+double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t from) {
+  const std::size_t n = x.size() - from;
+  if (n < 2) return kNan;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = from; i < x.size(); ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = from; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxx > 0.0 ? sxy / sxx : kNan;
+}
+
+}  // namespace
+
+MeanWithError blockMeanSem(const std::vector<double>& series, int blocks) {
+  MeanWithError r;
+  const std::size_t n = series.size();
+  if (n == 0) return {kNan, kNan};
+  for (double v : series) r.mean += v;
+  r.mean /= static_cast<double>(n);
+  const std::size_t nb = std::min<std::size_t>(static_cast<std::size_t>(std::max(blocks, 2)), n);
+  if (nb < 2) {
+    r.sem = kNan;
+    return r;
+  }
+  const std::size_t size = n / nb;
+  std::vector<double> means(nb, 0.0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    for (std::size_t i = b * size; i < (b + 1) * size; ++i) means[b] += series[i];
+    means[b] /= static_cast<double>(size);
+  }
+  double m = 0.0, v = 0.0;
+  for (double x : means) m += x;
+  m /= static_cast<double>(nb);
+  for (double x : means) v += (x - m) * (x - m);
+  r.sem = std::sqrt(v / static_cast<double>(nb - 1) / static_cast<double>(nb));
+  return r;
+}
+
+NonAffineDynamics::NonAffineDynamics(NonAffineOptions options) : options_(options) {
+  if (!(options_.fitFrom >= 0.0 && options_.fitFrom < 1.0))
+    throw std::invalid_argument("non-affine fitFrom = " + std::to_string(options_.fitFrom) +
+                                " is outside the allowed range [0, 1)");
+  if (options_.groups < 2)
+    throw std::invalid_argument("non-affine groups = " + std::to_string(options_.groups) +
+                                " is outside the allowed range [2, inf)");
+}
+
+void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox& box,
+                               double time) {
+  const double half = 0.5 * box.length();
+  const std::size_t n = state.size();
+  const bool first = lag_.empty();
+  if (first) {
+    std::int32_t maxId = -1;
+    for (auto id : state.id) {
+      if (id < 0)
+        throw std::invalid_argument("non-affine dynamics: particle id = " + std::to_string(id) +
+                                    " is outside the allowed range [0, inf)");
+      maxId = std::max(maxId, id);
+    }
+    const auto size = static_cast<std::size_t>(maxId + 1);
+    for (auto* v : {&x0_, &y0_, &yPrev_, &affine_}) v->assign(size, 0.0);
+    seen_.assign(size, 0);
+    particles_ = n;
+    t0_ = time;
+  } else {
+    if (n != particles_)
+      throw std::invalid_argument("non-affine dynamics: particle count changed from " +
+                                  std::to_string(particles_) + " to " + std::to_string(n));
+    if (!(time > tPrev_))
+      throw std::invalid_argument("non-affine dynamics: sample time = " + std::to_string(time) +
+                                  " is not after the previous sample time " + std::to_string(tPrev_));
+  }
+  const double dt = first ? 0.0 : time - tPrev_;
+  const auto groups = static_cast<std::size_t>(options_.groups);
+  std::vector<double> gx(groups, 0.0), gy(groups, 0.0);
+  if (first) groupCount_.assign(groups, 0.0);
+  double sx = 0.0, sy = 0.0, vx2 = 0.0, vy2 = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto id = static_cast<std::size_t>(state.id[j]);
+    if (id >= seen_.size() || (first == (seen_[id] != 0)))
+      throw std::invalid_argument("non-affine dynamics: particle id = " + std::to_string(id) +
+                                  (first ? " appears twice" : " was not in the first sample"));
+    const double X = state.x[j] + state.unwrapX[j];
+    const double Y = state.y[j] + state.unwrapY[j];
+    if (first) {
+      seen_[id] = 1;
+      x0_[id] = X;
+      y0_[id] = Y;
+      groupCount_[id % groups] += 1.0;
+    } else {
+      affine_[id] += options_.rate * dt * (0.5 * (yPrev_[id] + Y) - half);
+    }
+    yPrev_[id] = Y;
+    const double dx = X - x0_[id] - affine_[id];
+    const double dy = Y - y0_[id];
+    sx += dx * dx;
+    sy += dy * dy;
+    gx[id % groups] += dx * dx;
+    gy[id % groups] += dy * dy;
+    const double ux = state.vx[j] - options_.rate * (state.y[j] - half);
+    vx2 += ux * ux;
+    vy2 += state.vy[j] * state.vy[j];
+  }
+  const double nn = static_cast<double>(n);
+  for (std::size_t g = 0; g < groups; ++g) {
+    const double c = std::max(groupCount_[g], 1.0);
+    gx[g] /= c;
+    gy[g] /= c;
+  }
+  lag_.push_back(time - t0_);
+  msdX_.push_back(sx / nn);
+  msdY_.push_back(sy / nn);
+  groupX_.push_back(std::move(gx));
+  groupY_.push_back(std::move(gy));
+  v2x_.push_back(vx2 / nn);
+  v2y_.push_back(vy2 / nn);
+  tPrev_ = time;
+}
+
+NonAffineResult NonAffineDynamics::result() const {
+  NonAffineResult r;
+  r.lag = lag_;
+  r.msdX = msdX_;
+  r.msdY = msdY_;
+  r.samples = lag_.size();
+  r.meanSquareVx = blockMeanSem(v2x_);
+  r.meanSquareVy = blockMeanSem(v2y_);
+  r.diffusionX = r.diffusionY = {kNan, kNan};
+  if (lag_.size() < 3) return r;
+  const double cut = options_.fitFrom * lag_.back();
+  const auto from = static_cast<std::size_t>(
+      std::lower_bound(lag_.begin(), lag_.end(), cut) - lag_.begin());
+  r.fitPoints = lag_.size() - from;
+  r.diffusionX.mean = 0.5 * slope(lag_, msdX_, from);
+  r.diffusionY.mean = 0.5 * slope(lag_, msdY_, from);
+  // Particle groups are independent; the spread of their slopes is the error of the mean slope.
+  const std::size_t groups = groupCount_.size();
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto& series = axis == 0 ? groupX_ : groupY_;
+    std::vector<double> slopes;
+    std::vector<double> y(series.size());
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (groupCount_[g] == 0.0) continue;
+      for (std::size_t i = 0; i < series.size(); ++i) y[i] = series[i][g];
+      slopes.push_back(0.5 * slope(lag_, y, from));
+    }
+    double m = 0.0, v = 0.0;
+    for (double s : slopes) m += s;
+    m /= static_cast<double>(slopes.size());
+    for (double s : slopes) v += (s - m) * (s - m);
+    const double sem = slopes.size() > 1 ? std::sqrt(v / static_cast<double>(slopes.size() - 1) /
+                                                     static_cast<double>(slopes.size()))
+                                         : kNan;
+    (axis == 0 ? r.diffusionX : r.diffusionY).sem = sem;
+  }
+  return r;
+}
+
+}  // namespace rheoband::particle

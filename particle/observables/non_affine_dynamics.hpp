@@ -1,0 +1,63 @@
+#pragma once
+// Non-affine dynamics (paper, "Microscopic dynamics"): the non-affine position
+//   r_naff(t) = r(t) - x_hat * integral_0^t rate * (y(t') - L/2) dt'
+// from the unwrapped trajectory (x + unwrapX, y + unwrapY), with the affine integral taken by the
+// trapezoidal rule between samples (exact for a y that is linear between samples). The L/2 is the
+// engine's streaming profile v_x = rate * (y - L/2); a constant only shifts x by rate*const*t.
+// The MSD is resolved in x and y from the first sample (one time origin); the mean-squared
+// non-affine velocity uses (vx - rate (y - L/2), vy) at each sample; D_y (and D_x) come from the
+// slope of the long-time MSD, MSD = 2 D t, with an uncertainty from the spread of the slopes of
+// independent particle groups.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "particle/box.hpp"
+#include "particle/state.hpp"
+
+namespace rheoband::particle {
+
+struct NonAffineOptions {
+  double rate = 0.0;       // imposed shear rate (setRate changes it during ramps)
+  double fitFrom = 0.5;    // D from the MSD points with lag >= fitFrom * (largest lag)
+  int groups = 10;         // particle groups (by id) for the slope uncertainty
+};
+
+struct MeanWithError {
+  double mean = 0.0;
+  double sem = 0.0;
+};
+
+struct NonAffineResult {
+  std::vector<double> lag;          // time since the first sample
+  std::vector<double> msdX, msdY;   // <dx_naff^2>, <dy_naff^2>
+  MeanWithError meanSquareVx, meanSquareVy;  // <(vx - rate (y - L/2))^2>, <vy^2>
+  MeanWithError diffusionX, diffusionY;      // slope / 2 of the long-time MSD
+  std::size_t fitPoints = 0;
+  std::size_t samples = 0;
+};
+
+class NonAffineDynamics {
+ public:
+  explicit NonAffineDynamics(NonAffineOptions options = {});
+  void setRate(double rate) { options_.rate = rate; }  // applies from the next sample interval
+  void sample(const ParticleState& state, const LeesEdwardsBox& box, double time);
+  NonAffineResult result() const;
+
+ private:
+  NonAffineOptions options_;
+  std::vector<double> x0_, y0_, yPrev_, affine_;  // by particle id
+  std::vector<std::uint8_t> seen_;
+  double tPrev_ = 0.0;
+  double t0_ = 0.0;
+  std::size_t particles_ = 0;
+  std::vector<double> lag_, msdX_, msdY_, v2x_, v2y_;
+  std::vector<std::vector<double>> groupX_, groupY_;  // per sample, per group
+  std::vector<double> groupCount_;
+};
+
+// Mean of a time series and its standard error from `blocks` consecutive block means (blocking
+// keeps correlated samples from faking a small error).
+MeanWithError blockMeanSem(const std::vector<double>& series, int blocks = 10);
+
+}  // namespace rheoband::particle

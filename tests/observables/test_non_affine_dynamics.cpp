@@ -1,0 +1,162 @@
+// Non-affine MSD and D_y on synthetic trajectories with known answers, crossing the
+// Lees-Edwards boundary (the state is built the way the engine stores it: wrapped positions,
+// lab-frame velocities, unwrapping shifts, shuffled array order).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "particle/observables/non_affine_dynamics.hpp"
+
+namespace rheoband::particle {
+namespace {
+
+// Unwrapped positions (X, Y) -> the engine's data model at box strain `box.strain()`.
+ParticleState wrap(const std::vector<double>& X, const std::vector<double>& Y,
+                   const std::vector<double>& ux, const std::vector<double>& uy,
+                   const LeesEdwardsBox& box, double rate, std::mt19937_64& rng) {
+  const double length = box.length();
+  const std::size_t n = X.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  ParticleState s;
+  s.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t p = order[j];
+    const double periods = std::floor(Y[p] / length);
+    const double y = Y[p] - periods * length;
+    double x = X[p] - periods * box.offset();  // an image a period up is shifted by the offset
+    x -= length * std::floor(x / length);
+    s.x[j] = x;
+    s.y[j] = y;
+    s.unwrapX[j] = X[p] - x;
+    s.unwrapY[j] = Y[p] - y;
+    s.vx[j] = ux[p] + rate * (y - 0.5 * length);  // lab frame: streaming plus non-affine
+    s.vy[j] = uy[p];
+    s.diameter[j] = 1.0;
+    s.id[j] = static_cast<std::int32_t>(p);
+  }
+  return s;
+}
+
+TEST(NonAffineDynamics, BallisticMotionGivesQuadraticMsdAndTheVelocitySquares) {
+  const std::size_t n = 300;
+  const double length = 20.0, rate = 0.01, dt = 0.5;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, length);
+  std::vector<double> x0(n), y0(n), ux(n), uy(n), X(n), Y(n);
+  double ux2 = 0.0, uy2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x0[i] = pos(rng);
+    y0[i] = pos(rng);
+    ux[i] = u(rng);
+    uy[i] = u(rng);
+    ux2 += ux[i] * ux[i] / static_cast<double>(n);
+    uy2 += uy[i] * uy[i] / static_cast<double>(n);
+  }
+  NonAffineOptions o;
+  o.rate = rate;
+  NonAffineDynamics dyn(o);
+  LeesEdwardsBox box(length);
+  bool crossed = false;
+  for (int step = 0; step <= 40; ++step) {
+    const double t = step * dt;
+    box.setStrain(rate * t);
+    for (std::size_t i = 0; i < n; ++i) {
+      // affine drift integral of rate (Y - L/2) with Y linear in t: exact closed form
+      Y[i] = y0[i] + uy[i] * t;
+      X[i] = x0[i] + ux[i] * t + rate * ((y0[i] - 0.5 * length) * t + 0.5 * uy[i] * t * t);
+    }
+    const ParticleState s = wrap(X, Y, ux, uy, box, rate, rng);
+    crossed = crossed || std::any_of(s.unwrapY.begin(), s.unwrapY.end(), [](double v) { return v != 0.0; });
+    dyn.sample(s, box, t);
+  }
+  ASSERT_TRUE(crossed);
+  const auto r = dyn.result();
+  ASSERT_EQ(r.lag.size(), 41u);
+  for (std::size_t k = 0; k < r.lag.size(); ++k) {
+    const double t2 = r.lag[k] * r.lag[k];
+    EXPECT_NEAR(r.msdX[k], ux2 * t2, 1e-9 * (1.0 + ux2 * t2));
+    EXPECT_NEAR(r.msdY[k], uy2 * t2, 1e-9 * (1.0 + uy2 * t2));
+  }
+  EXPECT_NEAR(r.meanSquareVx.mean, ux2, 1e-12);
+  EXPECT_NEAR(r.meanSquareVy.mean, uy2, 1e-12);
+}
+
+TEST(NonAffineDynamics, DiffusionGivesTheMsdOfTheIncrementsAndDyWithinItsError) {
+  const std::size_t n = 2000;
+  const double length = 20.0, rate = 0.05, dt = 1.0, diffusion = 0.05;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> pos(0.0, length);
+  std::normal_distribution<double> kick(0.0, std::sqrt(2.0 * diffusion * dt));
+  std::vector<double> X(n), Y(n), dx(n, 0.0), dy(n, 0.0), ux(n, 0.0), uy(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    X[i] = pos(rng);
+    Y[i] = pos(rng);
+  }
+  NonAffineOptions o;
+  o.rate = rate;
+  NonAffineDynamics dyn(o);
+  LeesEdwardsBox box(length);
+  std::vector<double> expectX, expectY;
+  bool crossed = false;
+  for (int step = 0; step <= 200; ++step) {
+    const double t = step * dt;
+    if (step > 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double kx = kick(rng), ky = kick(rng);
+        const double yOld = Y[i];
+        Y[i] += ky;
+        // the affine part between samples with Y linear in between: trapezoid is exact
+        X[i] += kx + rate * dt * (0.5 * (yOld + Y[i]) - 0.5 * length);
+        dx[i] += kx;
+        dy[i] += ky;
+        ux[i] = kx / dt;
+        uy[i] = ky / dt;
+      }
+    }
+    box.setStrain(rate * t);
+    const ParticleState s = wrap(X, Y, ux, uy, box, rate, rng);
+    crossed = crossed || std::any_of(s.unwrapY.begin(), s.unwrapY.end(), [](double v) { return v != 0.0; });
+    dyn.sample(s, box, t);
+    double sx = 0.0, sy = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sx += dx[i] * dx[i];
+      sy += dy[i] * dy[i];
+    }
+    expectX.push_back(sx / static_cast<double>(n));
+    expectY.push_back(sy / static_cast<double>(n));
+  }
+  ASSERT_TRUE(crossed);
+  const auto r = dyn.result();
+  for (std::size_t k = 0; k < r.lag.size(); ++k) {
+    EXPECT_NEAR(r.msdX[k], expectX[k], 1e-9 * (1.0 + expectX[k]));
+    EXPECT_NEAR(r.msdY[k], expectY[k], 1e-9 * (1.0 + expectY[k]));
+  }
+  ASSERT_TRUE(std::isfinite(r.diffusionY.sem));
+  EXPECT_GT(r.diffusionY.sem, 0.0);
+  EXPECT_LT(r.diffusionY.sem, 0.2 * diffusion);
+  EXPECT_NEAR(r.diffusionY.mean, diffusion, 4.0 * r.diffusionY.sem);
+  EXPECT_NEAR(r.diffusionX.mean, diffusion, 4.0 * r.diffusionX.sem);
+  EXPECT_EQ(r.fitPoints, 101u);
+}
+
+TEST(NonAffineDynamics, RejectsTimeGoingBackAndChangedParticleSets) {
+  NonAffineDynamics dyn;
+  LeesEdwardsBox box(10.0);
+  ParticleState s;
+  s.resize(3);
+  for (int j = 0; j < 3; ++j) s.id[static_cast<std::size_t>(j)] = j;
+  dyn.sample(s, box, 1.0);
+  EXPECT_THROW(dyn.sample(s, box, 1.0), std::invalid_argument);
+  ParticleState t = s;
+  t.id[2] = 7;
+  EXPECT_THROW(dyn.sample(t, box, 2.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rheoband::particle
