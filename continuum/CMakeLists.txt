@@ -4,8 +4,11 @@ add_library(rheoband_continuum
   equal_area.cpp
   profile_analysis.cpp
   steady.cpp
+  transient.cpp
 )
 target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rheoband_continuum
-  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
+  PRIVATE SUNDIALS::kinsol SUNDIALS::ida SUNDIALS::cvode SUNDIALS::nvecserial
+          SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
+          SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr
           rheoband_warnings)

@@ -40,15 +40,13 @@ class StressStencil {
     }
     return d;
   }
+  // Grouped so that a constant profile gives exactly zero (an exactly homogeneous start must
+  // stay exactly homogeneous: it is a steady state, unstable inside the spinodal).
   double secondDerivative(const double* gExt) const {
-    double s = 0.0;
-    for (int o = 0; o < 5; ++o) s += kD2[o] * gExt[o];
-    return s / (h_ * h_);
+    return (16.0 * (gExt[1] + gExt[3]) - (gExt[0] + gExt[4]) - 30.0 * gExt[2]) / (12.0 * h_ * h_);
   }
   double firstDerivative(const double* gExt) const {
-    double s = 0.0;
-    for (int o = 0; o < 5; ++o) s += kD1[o] * gExt[o];
-    return s / h_;
+    return (8.0 * (gExt[3] - gExt[1]) - (gExt[4] - gExt[0])) / (12.0 * h_);
   }
   double h() const { return h_; }
 
