@@ -22,3 +22,9 @@ target_sources(rheoband PRIVATE cli/cmd_fit.cpp)
 target_sources(rheoband_coupling PRIVATE continuum_scene.cpp)
 target_sources(rheoband PRIVATE cli/cmd_predict.cpp)
 target_link_libraries(rheoband PRIVATE HDF5::HDF5)
+
+# Observables on existing LAMMPS dumps: `rheoband analyze`.
+if(RHEOBAND_OBSERVABLES)
+  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp)
+  target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)
+endif()

@@ -26,5 +26,6 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 void registerShear(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerPredict(CLI::App& app);
+void registerAnalyze(CLI::App& app);
 
 }  // namespace rheoband::cli

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   rheoband::cli::registerShear(app);
   rheoband::cli::registerFit(app);
   rheoband::cli::registerPredict(app);
+#ifdef RHEOBAND_HAVE_ANALYZE  // built with the observables (RHEOBAND_OBSERVABLES)
+  rheoband::cli::registerAnalyze(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -112,6 +112,7 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
     const bool unwrapped = px.second == "xu" || px.second == "xsu";
     const std::size_t columns = column.size();
 
+    f.unwrapped = unwrapped || (ix.first >= 0 && iy.first >= 0);
     const bool keep = frameNumber % options.every == 0;
     ++frameNumber;
     ParticleState& st = f.state;

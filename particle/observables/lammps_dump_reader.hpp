@@ -22,6 +22,7 @@ namespace rheoband::particle {
 struct LammpsFrame {
   long long timestep = 0;
   double tiltXy = 0.0;  // the dump's xy (a length)
+  bool unwrapped = false;  // image flags or unwrapped coordinates were present
   LeesEdwardsBox box;
   ParticleState state;
 };

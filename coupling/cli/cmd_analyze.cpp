@@ -1,0 +1,213 @@
+// rheoband analyze TRAJ --out DIR: rheoband's observables on an existing LAMMPS dump (S(q) and
+// partials, y-profiles, band analysis, non-affine dynamics when the dump can be unwrapped), so
+// LAMMPS runs get the same analysis without rerunning anything.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "coupling/cli/common.hpp"
+#include "coupling/summary.hpp"
+#include "particle/observables/band_analysis.hpp"
+#include "particle/observables/flow_profiles.hpp"
+#include "particle/observables/lammps_dump_reader.hpp"
+#include "particle/observables/non_affine_dynamics.hpp"
+#include "particle/observables/snapshot_export.hpp"
+#include "particle/observables/structure_factor.hpp"
+
+namespace rheoband::cli {
+
+namespace {
+
+using coupling::Json;
+using coupling::meanSem;
+namespace p = rheoband::particle;
+
+struct AnalyzeOptions {
+  std::string trajectory;
+  std::string out = "out";
+  double rate = std::numeric_limits<double>::quiet_NaN();
+  double dt = 0.02;
+  int bins = 50;
+  double qMax = 10.0;
+  double peakQMin = 0.3;
+  double peakQMax = 3.0;
+  std::size_t every = 1;
+  std::string method = "fft";
+  std::string gsd;
+};
+
+// JSON numbers; NaN (an empty bin, a missing error) becomes null.
+Json array(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? Json(x) : Json(nullptr));
+  return a;
+}
+
+Json fitJson(const p::TanhPairFit& f) {
+  Json j;
+  j["banded"] = f.banded;
+  j["converged"] = f.converged;
+  j["rate_low"] = meanSem(f.gLow, f.gLowSem);
+  j["rate_high"] = meanSem(f.gHigh, f.gHighSem);
+  j["centre"] = meanSem(f.centre, f.centreSem);
+  j["fraction_high"] = meanSem(f.fluidFraction, f.fluidFractionSem);
+  j["fraction_low"] = meanSem(f.solidFraction, f.solidFractionSem);
+  j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
+  j["chi2"] = f.chi2;
+  j["dof"] = f.dof;
+  return j;
+}
+
+int run(const AnalyzeOptions& o) {
+  if (o.trajectory.size() >= 4 && o.trajectory.substr(o.trajectory.size() - 4) == ".gsd")
+    throw std::invalid_argument(fmt::format(
+        "analyze trajectory '{}': GSD input is not supported yet; allowed: a LAMMPS text dump",
+        o.trajectory));
+  const auto frames = p::readLammpsDump(o.trajectory, {o.every, 0});
+  const double length = frames.front().box.length();
+  for (const auto& f : frames)
+    if (f.box.length() != length || f.state.size() != frames.front().state.size())
+      throw std::invalid_argument(fmt::format(
+          "analyze trajectory '{}': box or particle count changes at timestep {}; need one system",
+          o.trajectory, f.timestep));
+
+  p::StructureFactorOptions sfo;
+  sfo.qMax = o.qMax;
+  sfo.peakQMin = o.peakQMin;
+  sfo.peakQMax = o.peakQMax;
+  sfo.method = o.method == "direct" ? p::StructureFactorMethod::kDirect : p::StructureFactorMethod::kFft;
+  p::StructureFactor sf(sfo);
+  const bool haveRate = std::isfinite(o.rate);
+  p::FlowProfileOptions po;
+  po.bins = o.bins;
+  po.rate = haveRate ? o.rate : 0.0;
+  po.windowStrain = std::numeric_limits<double>::max();  // one profile per frame
+  p::FlowProfiles profiles(po);
+  p::NonAffineOptions nao;
+  nao.rate = po.rate;
+  p::NonAffineDynamics dynamics(nao);
+  const bool canUnwrap = frames.size() >= 3 && frames.front().unwrapped && haveRate;
+  std::unique_ptr<p::GsdWriter> gsd;
+  if (!o.gsd.empty()) gsd = std::make_unique<p::GsdWriter>(o.gsd);
+
+  for (const auto& f : frames) {
+    const double time = static_cast<double>(f.timestep) * o.dt;
+    sf.sample(f.state, f.box, time);
+    profiles.sample(f.state, f.box, time);
+    profiles.closeWindow();
+    if (canUnwrap) dynamics.sample(f.state, f.box, time);
+    if (gsd) gsd->append(f.state, f.box, static_cast<std::uint64_t>(f.timestep));
+  }
+  if (gsd) gsd->close();
+
+  Json summary;
+  summary["command"] = "analyze";
+  summary["trajectory"] = o.trajectory;
+  summary["frames"] = frames.size();
+  summary["n"] = frames.front().state.size();
+  summary["length"] = length;
+  summary["timesteps"] = Json::array();
+  for (const auto& f : frames) summary["timesteps"].push_back(f.timestep);
+  summary["rate"] = haveRate ? Json(o.rate) : Json(nullptr);
+
+  const auto s = sf.result();
+  Json js;
+  js["method"] = o.method;
+  js["q_max"] = o.qMax;
+  js["grid"] = {s.gridX, s.gridY};
+  js["frames"] = s.samples;
+  js["q"] = array(s.q);
+  js["S"] = array(s.S);
+  js["S00"] = array(s.S00);
+  js["S11"] = array(s.S11);
+  js["S01"] = array(s.S01);
+  js["peak_window"] = {o.peakQMin, o.peakQMax};
+  js["peak_q"] = s.peakQ;
+  js["peak_S"] = s.peakS;
+  summary["structure_factor"] = js;
+
+  const auto pr = profiles.result();
+  Json jp;
+  jp["bins"] = o.bins;
+  jp["y"] = array(pr.y);
+  jp["vx"] = array(pr.vx);
+  jp["vx_sem"] = array(pr.vxSem);
+  jp["density"] = array(pr.density);
+  jp["density_sem"] = array(pr.densitySem);
+  jp["area_fraction"] = array(pr.areaFraction);
+  jp["area_fraction_sem"] = array(pr.areaFractionSem);
+  if (haveRate) {
+    jp["local_rate"] = array(pr.localRate);
+    jp["local_rate_sem"] = array(pr.localRateSem);
+  }
+  summary["profiles"] = jp;
+
+  if (haveRate) {
+    p::BandAnalysis bands;
+    bands.addWindows(pr, length);
+    const auto br = bands.result();
+    Json jb = fitJson(br.centredFit);
+    jb["banded_fraction"] = br.bandedFraction;
+    jb["centred_y"] = array(br.centredY);
+    jb["centred_local_rate"] = array(br.centredRate);
+    jb["band_centre"] = {{"time", array(br.time)}, {"centre", array(br.centre)},
+                         {"sem", array(br.centreSem)}};
+    summary["bands"] = jb;
+  } else {
+    summary["bands"] = "skipped: give --rate (the imposed shear rate) for local-rate profiles and bands";
+  }
+  if (canUnwrap) {
+    const auto d = dynamics.result();
+    Json jd;
+    jd["lag"] = array(d.lag);
+    jd["msd_x"] = array(d.msdX);
+    jd["msd_y"] = array(d.msdY);
+    jd["mean_square_vx"] = meanSem(d.meanSquareVx.mean, d.meanSquareVx.sem);
+    jd["mean_square_vy"] = meanSem(d.meanSquareVy.mean, d.meanSquareVy.sem);
+    jd["diffusion_x"] = meanSem(d.diffusionX.mean, d.diffusionX.sem);
+    jd["diffusion_y"] = meanSem(d.diffusionY.mean, d.diffusionY.sem);
+    summary["non_affine"] = jd;
+  } else {
+    summary["non_affine"] =
+        "skipped: needs --rate, at least 3 frames and unwrappable positions (ix iy or xu yu columns)";
+  }
+  coupling::writeJsonFile(o.out, summary);
+  std::printf("analyze: %zu frame(s), N = %zu, L = %.6g; S* = %.4g at q* = %.4g; summary in %s/summary.json\n",
+              frames.size(), frames.front().state.size(), length, s.peakS, s.peakQ, o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void registerAnalyze(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  auto* cmd = app.add_subcommand(
+      "analyze", "S(q), profiles, bands and non-affine dynamics of a LAMMPS dump (docs/observables.md)");
+  cmd->add_option("trajectory", o->trajectory,
+                  "LAMMPS text dump: columns id type x y [vx vy] radius|diameter; type 1 small, 2 large")
+      ->required();
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--rate", o->rate, "imposed shear rate (needed for local rates, bands, dynamics)");
+  cmd->add_option("--dt", o->dt, "time per LAMMPS timestep")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--bins", o->bins, "profile bins along y")->capture_default_str()->check(CLI::Range(3, 100000));
+  cmd->add_option("--qmax", o->qMax, "largest |q| of S(q)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--peak-qmin", o->peakQMin, "low-q peak window, lower end")->capture_default_str();
+  cmd->add_option("--peak-qmax", o->peakQMax, "low-q peak window, upper end")->capture_default_str();
+  cmd->add_option("--every", o->every, "use every n-th frame")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--method", o->method, "S(q) method")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"fft", "direct"}));
+  cmd->add_option("--gsd", o->gsd, "also write the frames as a GSD file for viewers");
+  cmd->callback([o] {
+    const int status = run(*o);
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+}  // namespace rheoband::cli
