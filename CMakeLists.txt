@@ -18,7 +18,9 @@ option(RHEOBAND_BUILD_BENCH "Build the benchmarks" ON)
 add_library(rheoband_warnings INTERFACE)
 target_compile_options(rheoband_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
-  $<$<BOOL:${RHEOBAND_WERROR}>:-Werror>)
+  $<$<BOOL:${RHEOBAND_WERROR}>:-Werror>
+  # sqrt without the errno branch; IEEE results are unchanged (no -ffast-math).
+  -fno-math-errno)
 if(RHEOBAND_SANITIZE)
   target_compile_options(rheoband_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(rheoband_warnings INTERFACE -fsanitize=address,undefined)

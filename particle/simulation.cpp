@@ -58,7 +58,7 @@ void Simulation::computeForces(bool sample) {
     list_.build(state_, box_, reorder);
   }
   if (sample) sums_.resize(state_.size());
-  const ForceParams fp{system_.damping, rate_};
+  const ForceParams fp{system_.damping, rate_, system_.sizeRatio};
   long long broken = -1;
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};

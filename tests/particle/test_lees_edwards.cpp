@@ -19,7 +19,7 @@ std::pair<double, double> forceOnFirst(ParticleState s, double strain, double ra
   box.setStrain(strain);
   NeighborList list(1.1, 0.3);
   list.build(s, box, false);
-  computePairForces<SoftAttraction, false>(SoftAttraction{0.05}, {2.0, rate}, s, box, list, nullptr);
+  computePairForces<SoftAttraction, false>(SoftAttraction{0.05}, {2.0, rate, 1.4}, s, box, list, nullptr);
   return {s.fx[0], s.fy[0]};
 }
 
@@ -31,6 +31,7 @@ ParticleState pair(double x0, double y0, double x1, double y1, double vx0, doubl
   s.vx = {vx0, vx1};
   s.vy = {0.01, -0.02};
   s.diameter = {1.0, 1.4};
+  s.species = {0, 1};
   s.id = {0, 1};
   return s;
 }
@@ -75,6 +76,7 @@ Simulation freeParticle(double strain, double y, double vy) {
   s.vx = {0.01, 0.0};
   s.vy = {vy, 0.0};
   s.diameter = {1.0, 1.4};
+  s.species = {0, 1};
   s.id = {0, 1};
   Simulation sim(p, ip, 0.02, s, strain);
   sim.computeForces(false);

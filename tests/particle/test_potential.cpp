@@ -90,13 +90,14 @@ std::pair<double, double> pairForce(double r, double d0, double d1, double u, do
   s.x = {20.0, 20.0 - r * 0.6};
   s.y = {20.0, 20.0 - r * 0.8};
   s.diameter = {d0, d1};
+  s.species = {static_cast<std::uint8_t>(d0 > 1.0), static_cast<std::uint8_t>(d1 > 1.0)};
   s.id = {0, 1};
   s.vx = {vRel * 0.6, 0.0};
   s.vy = {vRel * 0.8, 0.0};
   LeesEdwardsBox box(40.0);
   NeighborList list(1 + 2 * u, 0.3);
   list.build(s, box, false);
-  const ForceParams fp{b, 0.0};
+  const ForceParams fp{b, 0.0, 1.4};
   PairSums sums;
   sums.resize(2);
   computePairForces<SoftAttraction, true>(SoftAttraction{u}, fp, s, box, list, &sums);
@@ -131,7 +132,7 @@ TEST(PairLoop, VirialOfAKnownConfiguration) {
   list.build(s, box, false);
   PairSums sums;
   sums.resize(2);
-  computePairForces<HarmonicRepulsion, true>(HarmonicRepulsion{}, {0.0, 0.0}, s, box, list, &sums);
+  computePairForces<HarmonicRepulsion, true>(HarmonicRepulsion{}, {0.0, 0.0, 1.4}, s, box, list, &sums);
   const double force = 2 * (1 - 0.9);
   EXPECT_NEAR(sums.virialXX[0] + sums.virialXX[1], 0.9 * force, 1e-14);
   EXPECT_NEAR(sums.virialXY[0] + sums.virialXY[1], 0.0, 1e-15);

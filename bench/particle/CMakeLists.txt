@@ -1,0 +1,2 @@
+add_executable(bench_particle bench_particle.cpp)
+target_link_libraries(bench_particle PRIVATE rheoband_particle rheoband_warnings fmt::fmt)

@@ -1,0 +1,94 @@
+// Engine speed: ns per particle-step and memory per particle at the state point
+// (phi = 0.75, u = 2e-4, rate = 1e-4, dt = 0.02, b = 2), for several N and thread counts.
+// Prints one JSON object per line. Usage: bench_particle [N ...] [--threads 1,2] [--steps S]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "particle/initial_state.hpp"
+#include "particle/simulation.hpp"
+
+using namespace rheoband::particle;
+
+namespace {
+
+double peakRssBytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0;
+}
+
+std::size_t stateBytes(const ParticleState& s) {
+  return s.size() * (10 * sizeof(double) + sizeof(std::uint8_t) + sizeof(std::int32_t));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long long> sizes;
+  std::vector<int> threads = {1, 2};
+  long long particleSteps = 40'000'000;  // per measurement, spread over the steps
+  double u = 2e-4;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--threads" && a + 1 < argc) {
+      threads.clear();
+      for (const char* p = argv[++a]; *p != '\0';) {
+        threads.push_back(std::atoi(p));
+        while (*p != '\0' && *p != ',') ++p;
+        if (*p == ',') ++p;
+      }
+    } else if (arg == "--work" && a + 1 < argc) {
+      particleSteps = std::atoll(argv[++a]);
+    } else if (arg == "--u" && a + 1 < argc) {
+      u = std::atof(argv[++a]);
+    } else {
+      sizes.push_back(std::atoll(arg.c_str()));
+    }
+  }
+  if (sizes.empty()) sizes = {1000, 20000, 100000, 1000000};
+  for (const long long n : sizes) {
+    SystemParams p;
+    p.n = n;
+    p.phi = 0.75;
+    p.u = u;
+    p.damping = 2.0;
+    p.seed = 1;
+    p.relaxSteps = 300;
+    IntegratorParams ip;
+    ip.dt = 0.02;
+    omp_set_num_threads(2);
+    const ParticleState start = relaxedState(p, ip);
+    const long long steps = std::max(200LL, particleSteps / n);
+    for (const int t : threads) {
+      omp_set_num_threads(t);
+      Simulation sim(p, ip, 1e-4, start);
+      sim.setAffineVelocities();
+      sim.computeForces(false);
+      for (int k = 0; k < 50; ++k) sim.step(false);  // warm-up, first list build
+      const long long buildsBefore = sim.neighborList().builds();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long long k = 0; k < steps; ++k) sim.step(false);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double engineBytes =
+          static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
+      std::printf("%s\n",
+                  fmt::format("{{\"n\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
+                              "\"list_builds\": {}, \"engine_bytes_per_particle\": {:.0f}, "
+                              "\"peak_rss_bytes_per_particle\": {:.0f}}}",
+                              n, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
+                              sim.neighborList().builds() - buildsBefore, engineBytes / n,
+                              peakRssBytes() / n)
+                      .c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
