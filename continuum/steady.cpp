@@ -14,6 +14,7 @@
 #include "continuum/profile_analysis.hpp"
 #include "continuum/stencil.hpp"
 #include "continuum/sundials_context.hpp"
+#include "continuum/transient.hpp"
 
 namespace rheoband::continuum {
 
@@ -106,7 +107,9 @@ double widthGuess(const SteadyProblem& p, const Binodal& b) {
   const auto xi = [&](double g) {
     return std::sqrt(p.gradient.kappa(g) / std::max(p.curve->slope(g), 1e-300));
   };
-  return xi(b.rateLow) + xi(b.rateHigh);
+  // Twice the shorter decay length: the tanh width for the cubic, and the scale the grid must
+  // resolve when one branch is much stiffer (a regularized solid band).
+  return 2.0 * std::min(xi(b.rateLow), xi(b.rateHigh));
 }
 
 }  // namespace
@@ -263,20 +266,55 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   detail::check(KINSetScaledStepTol(kin, 1e-15), "KINSetScaledStepTol");
   detail::check(KINSetMaxSetupCalls(kin, 1), "KINSetMaxSetupCalls");  // full Newton
   detail::check(KINSetNumMaxIters(kin, opt.maxIterations), "KINSetNumMaxIters");
-  const int flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
+  auto setFromRates = [&](const std::vector<double>& g) {
+    double gm = 0.0;
+    for (double v : g) gm += v / m;
+    double* xd = N_VGetArrayPointer(x.get());
+    double u = 0.0;
+    for (int k = 0; k < m - 1; ++k) {
+      u += h * (g[k] - gm);
+      xd[k] = u;
+    }
+  };
+  auto residualNow = [&] {
+    hp.fillRates(N_VGetArrayPointer(x.get()));
+    hp.fillStresses();
+    double maxF = 0.0;
+    for (int j = 0; j < m - 1; ++j) maxF = std::max(maxF, std::abs(hp.s[j + 1] - hp.s[j]));
+    return maxF / stressScale;
+  };
+  int flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
   long iters = 0, fevals = 0;
   KINGetNumNonlinSolvIters(kin, &iters);
   KINGetNumFuncEvals(kin, &fevals);
   r.newtonIterations = iters;
   r.functionEvaluations = fevals;
+  if (residualNow() > 10.0 * ftol) {
+    // Newton from the guess failed (stiff branches, a poor guess): relax the mirrored guess with
+    // the constrained Allen-Cahn flow (which preserves the mirror symmetry) and polish again.
+    std::vector<double> full(2 * m);
+    for (int j = 0; j < 2 * m; ++j) full[j] = j < m ? g0[m - 1 - j] : g0[j - m];
+    SteadyProblem q = p;
+    q.height = 2.0 * halfPeriod;
+    TransientOptions to;
+    to.endTime = 1e5 * deltaG / stressScale;
+    to.steadyTolerance = 1e-6;
+    to.keepSnapshots = false;
+    const TransientResult tr = relaxConstrained(q, full, to);
+    r.relaxationSteps = tr.steps;
+    setFromRates(std::vector<double>(tr.g.begin() + m, tr.g.end()));
+    flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
+    long more = 0;
+    KINGetNumNonlinSolvIters(kin, &more);
+    iters += more;
+    KINGetNumFuncEvals(kin, &fevals);
+    r.newtonIterations = iters;
+    r.functionEvaluations += fevals;
+  }
   r.jacobianEvaluations = hp.jacobians;
 
   // Final state.
-  hp.fillRates(N_VGetArrayPointer(x.get()));
-  hp.fillStresses();
-  double maxF = 0.0;
-  for (int j = 0; j < m - 1; ++j) maxF = std::max(maxF, std::abs(hp.s[j + 1] - hp.s[j]));
-  r.residual = maxF / stressScale;
+  r.residual = residualNow();
   double sMean = 0.0;
   for (double v : hp.s) sMean += v / m;
   const auto [sMin, sMax] = std::minmax_element(hp.s.begin(), hp.s.end());

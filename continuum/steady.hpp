@@ -54,6 +54,7 @@ struct SteadyResult {
   long newtonIterations = 0;
   long functionEvaluations = 0;
   long jacobianEvaluations = 0;
+  long relaxationSteps = 0;  // > 0 when Newton needed the relaxation fallback
   double wallSeconds = 0.0;
   // The profile over one full period [0, L), fast band centred at L / (2n) for n = 1, and the
   // half-period solution (cell-centre rates, fast band at y = 0) for continuation.

@@ -79,6 +79,7 @@ coupling::Json resultJson(const continuum::SteadyResult& r) {
                  {"newton_iterations", r.newtonIterations},
                  {"function_evaluations", r.functionEvaluations},
                  {"jacobian_evaluations", r.jacobianEvaluations},
+                 {"relaxation_steps", r.relaxationSteps},
                  {"cells", r.cells},
                  {"cells_per_width", r.cellsPerWidth},
                  {"wall_seconds", r.wallSeconds}};

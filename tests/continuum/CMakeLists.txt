@@ -1,6 +1,7 @@
 add_rheoband_test(continuum_flow_curve_test SOURCES flow_curve_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_steady_test SOURCES steady_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_transient_test SOURCES transient_test.cpp LIBS rheoband_continuum)
+add_rheoband_test(continuum_hard_cases_test SOURCES hard_cases_test.cpp LIBS rheoband_continuum)
 
 # Examples with answer files: `rheoband predict` on each scene of examples/continuum/.
 if(TARGET rheoband)
