@@ -314,6 +314,17 @@ std::string describeInterval(double lo, double hi) { return fmt::format("[{:.6g}
 // ------------------------------------------------------------------------ options
 
 FitOptions fitOptionsFromScene(const Scene& scene) {
+  // knownSceneKeys admits any fit.* key; the fit checks its own so that a typo is an error.
+  static const std::vector<std::string> kKeys = {"models", "sem_floor", "scale_covariance",
+                                                 "require_window", "draws", "seed", "starts",
+                                                 "window_extrapolation"};
+  if (const auto* table = scene.table()["fit"].as_table()) {
+    for (const auto& [key, value] : *table) {
+      if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
+        throw std::invalid_argument(fmt::format("scene key fit.{} is unknown; allowed: fit.{}",
+                                                key.str(), fmt::join(kKeys, ", fit.")));
+    }
+  }
   FitOptions o;
   if (scene.has("fit.models")) {
     const std::string list = scene.string("fit.models", "");
@@ -416,7 +427,7 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
   const int n = static_cast<int>(points.size());
   if (n < k + 1)
     throw std::invalid_argument(fmt::format(
-        "flow curve has {} rates; model {} has {} parameters and needs at least {} rates", n,
+        "{} rates are too few: model {} has {} parameters and needs at least {} rates", n,
         model.name(), k, k + 1));
   const VectorXd sigma = flooredSem(points, options.semFloorRelative);
 
@@ -510,7 +521,7 @@ FitReport fitFlowCurve(const std::vector<FlowPoint>& points, const FitOptions& o
     const auto& m = flowModel(name);
     if (static_cast<int>(points.size()) < m.parameterCount() + 1)
       throw std::invalid_argument(fmt::format(
-          "flow curve has {} rates; model {} has {} parameters and needs at least {} rates",
+          "{} rates are too few: model {} has {} parameters and needs at least {} rates",
           points.size(), name, m.parameterCount(), m.parameterCount() + 1));
   }
   for (const auto& name : options.models) report.fits.push_back(fitModel(flowModel(name), points, options));
@@ -595,6 +606,24 @@ std::vector<FlowPoint> readFlowCurve(const std::string& path) {
 
 // ------------------------------------------------------------------------ output
 
+namespace {
+// Whether each end of the window lies inside the measured rates (otherwise it is extrapolated).
+void markMeasuredRange(Json& window, const FitReport& report) {
+  if (window.is_null()) return;
+  double gMin = kInf;
+  double gMax = 0.0;
+  for (const auto& p : report.points) {
+    gMin = std::min(gMin, p.rate);
+    gMax = std::max(gMax, p.rate);
+  }
+  for (const char* end : {"low", "high"}) {
+    const Json& v = window[end]["mean"];
+    window[end]["in_measured_range"] =
+        v.is_number() && v.get<double>() >= gMin && v.get<double>() <= gMax;
+  }
+}
+}  // namespace
+
 Json fitSummaryJson(const FitReport& report, const FitOptions& options, const Json& echoPoints) {
   Json out;
   Json opts;
@@ -653,6 +682,7 @@ Json fitSummaryJson(const FitReport& report, const FitOptions& options, const Js
     m["fitted"] = fitted;
     m["residuals"] = residuals;
     m["unstable_window"] = windowJson(f.window);
+    markMeasuredRange(m["unstable_window"], report);
     // A sampled curve so that plotting scripts need not re-implement the forms.
     Json rates = Json::array();
     Json stresses = Json::array();
@@ -696,6 +726,7 @@ Json flowCurveJson(const FitReport& report, const ModelFit& fit) {
   }
   j["rate_range"] = {gMin, gMax};
   j["unstable_window"] = windowJson(fit.window);
+  markMeasuredRange(j["unstable_window"], report);
   return j;
 }
 

@@ -471,7 +471,7 @@ TEST(FitBadInput, TooFewRatesForAModel) {
   const auto& m = rc::flowModel("attractive_bagnold");
   const auto pts = synthetic(m, vec(cases()[3].theta), logRates(1e-4, 1e-1, 5), 0.02, nullptr);
   const std::string e = errorOf([&] { rc::fitFlowCurve(pts, rc::FitOptions{}); });
-  EXPECT_NE(e.find("has 5 rates; model attractive_bagnold has 5 parameters and needs at least 6"),
+  EXPECT_NE(e.find("5 rates are too few: model attractive_bagnold has 5 parameters and needs at least 6"),
             std::string::npos)
       << e;
   // The same points are enough for the three-parameter form alone.
@@ -520,4 +520,7 @@ TEST(FitBadInput, SceneOptions) {
   auto scene2 = rc::Scene::fromString("[fit]\nsem_floor = -0.1\n");
   e = errorOf([&] { rc::fitOptionsFromScene(scene2); });
   EXPECT_NE(e.find("fit.sem_floor"), std::string::npos) << e;
+  auto scene3 = rc::Scene::fromString("[fit]\nmodles = \"bagnold\"\n");
+  e = errorOf([&] { rc::fitOptionsFromScene(scene3); });
+  EXPECT_NE(e.find("scene key fit.modles is unknown"), std::string::npos) << e;
 }
