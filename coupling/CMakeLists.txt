@@ -4,14 +4,16 @@ add_library(rheoband_coupling
   scene_keys.cpp
   particle_scene.cpp
   shear_summary.cpp
+  steady_state.cpp
+  flowcurve.cpp
   summary.cpp
 )
 target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_continuum
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen fmt::fmt
-  PRIVATE rheoband_warnings)
+  PRIVATE rheoband_warnings HDF5::HDF5 OpenMP::OpenMP_CXX)
 
-add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp)
+add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp)
 target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::OpenMP_CXX rheoband_warnings)
 
 # Constitutive fits of flow curves (coupling/fit*.cpp) and `rheoband fit`.

@@ -12,7 +12,7 @@ const std::set<std::string>& knownSceneKeys() {
       // integrator and neighbour list
       "integrator.dt", "integrator.skin", "integrator.threads",
       // steady shear protocol
-      "shear.rate", "shear.rates", "shear.transient_strain", "shear.measure_strain",
+      "shear.rate", "shear.rates", "shear.rate_min", "shear.rate_max", "shear.rate_count", "shear.transient_strain", "shear.measure_strain",
       "shear.sample_every", "shear.blocks",
       // output and restart
       "output.checkpoint_every", "output.checkpoint_seconds", "output.progress",
@@ -29,7 +29,7 @@ const std::set<std::string>& knownSceneKeys() {
       "continuum.flow_curve.overshoot", "continuum.flow_curve.g_c", "continuum.flow_curve.B",
       "continuum.flow_curve.sigma_a", "continuum.flow_curve.tau_a", "continuum.flow_curve.m",
       // coupling steps
-      "fit.*", "predict.*", "band.*", "compare.*", "pipeline.*", "observables.*", "ramp.*",
+      "flowcurve.parallel", "fit.*", "predict.*", "band.*", "compare.*", "pipeline.*", "observables.*", "ramp.*",
   };
   return keys;
 }

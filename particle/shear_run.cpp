@@ -71,6 +71,13 @@ StageResult summarize(const TimeSeries& ts, std::size_t first, std::size_t count
 
 }  // namespace
 
+StageResult summarizeWindow(const TimeSeries& series, std::size_t first, std::size_t count,
+                            int blocks, double rate, const SystemParams& system) {
+  const double length = boxLength(system);
+  return summarize(series, first, count, blocks, rate, static_cast<double>(system.n) / (length * length),
+                   0.5 * (1.0 + system.sizeRatio));
+}
+
 const std::vector<std::string>& thermoNames() {
   static const std::vector<std::string> names = {
       "stress_xy", "stress_xy_virial", "stress_xx", "stress_yy", "pressure", "pressure_virial",

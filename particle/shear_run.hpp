@@ -65,6 +65,10 @@ struct ShearRunResult {
 ShearRunResult runShear(const SystemParams& system, const IntegratorParams& integrator,
                         const ShearRunOptions& options);
 
+// Means and block errors of samples [first, first + count) of the series of a stage at `rate`.
+StageResult summarizeWindow(const TimeSeries& series, std::size_t first, std::size_t count,
+                            int blocks, double rate, const SystemParams& system);
+
 // Names of the sampled series, in file order.
 const std::vector<std::string>& thermoNames();
 

@@ -24,6 +24,7 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 // Each subcommand lives in its own cmd_*.cpp and registers itself here. A callback returns the
 // process exit status; std::invalid_argument from anywhere becomes a one-line error and exit 2.
 void registerShear(CLI::App& app);
+void registerFlowCurve(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerPredict(CLI::App& app);
 void registerAnalyze(CLI::App& app);

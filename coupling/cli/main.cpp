@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);
+  rheoband::cli::registerFlowCurve(app);
   rheoband::cli::registerFit(app);
   rheoband::cli::registerPredict(app);
 #ifdef RHEOBAND_HAVE_ANALYZE  // built with the observables (RHEOBAND_OBSERVABLES)

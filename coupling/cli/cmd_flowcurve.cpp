@@ -1,0 +1,44 @@
+// rheoband flowcurve SCENE: steady-shear runs at many rates.
+#include <cstdio>
+#include <memory>
+
+#include "coupling/cli/common.hpp"
+#include "coupling/flowcurve.hpp"
+
+namespace rheoband::cli {
+
+namespace {
+constexpr const char* kDefaultFlowCurveScene = R"(# a quick flow curve (about a minute on two cores)
+[system]
+n = 500
+phi = 0.75
+u = 0.05
+damping = 0.5
+[integrator]
+dt = 0.05
+[shear]
+rates = [3e-3, 1e-2, 3e-2]
+transient_strain = 1.0
+measure_strain = 2.0
+)";
+
+struct FlowCurveCommand {
+  CommonOptions common;
+  bool fresh = false;
+};
+}  // namespace
+
+void registerFlowCurve(CLI::App& app) {
+  auto cmd = std::make_shared<FlowCurveCommand>();
+  auto* sub = app.add_subcommand("flowcurve", "steady-shear runs at a list of rates");
+  addCommonOptions(*sub, cmd->common, false);
+  sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
+  sub->callback([cmd]() {
+    const coupling::Scene scene = loadScene(cmd->common, kDefaultFlowCurveScene);
+    const auto summary = coupling::runFlowCurve(scene, cmd->common.out, cmd->fresh);
+    std::printf("flowcurve: %zu points written to %s/summary.json\n", summary["points"].size(),
+                cmd->common.out.c_str());
+  });
+}
+
+}  // namespace rheoband::cli

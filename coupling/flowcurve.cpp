@@ -1,0 +1,153 @@
+#include "coupling/flowcurve.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <omp.h>
+
+#include "coupling/particle_scene.hpp"
+#include "coupling/shear_summary.hpp"
+#include "coupling/steady_state.hpp"
+
+namespace rheoband::coupling {
+
+std::vector<double> flowCurveRates(const Scene& scene) {
+  if (scene.has("shear.rate_min") || scene.has("shear.rate_max") || scene.has("shear.rate_count")) {
+    if (scene.has("shear.rates")) {
+      throw std::invalid_argument(
+          "scene keys shear.rates and shear.rate_min/rate_max/rate_count are exclusive: give one");
+    }
+    const double lo = scene.real("shear.rate_min", above(0.0));
+    const double hi = scene.real("shear.rate_max", above(0.0));
+    if (!(hi > lo)) {
+      throw std::invalid_argument(fmt::format(
+          "scene key shear.rate_max = {} must be larger than shear.rate_min = {}", hi, lo));
+    }
+    const auto count = scene.integer("shear.rate_count", 8, closed(2, 1000));
+    std::vector<double> rates;
+    for (long long k = 0; k < count; ++k) {
+      rates.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / static_cast<double>(count - 1)));
+    }
+    return rates;
+  }
+  if (!scene.has("shear.rates")) {
+    throw std::invalid_argument(
+        "flowcurve needs scene key shear.rates (a list) or shear.rate_min, shear.rate_max, shear.rate_count");
+  }
+  return scene.realList("shear.rates", above(0.0));
+}
+
+namespace {
+
+void writeTable(const std::string& path, const std::vector<std::string>& names,
+                const std::vector<std::vector<double>>& columns) {
+  const std::string tmp = path + ".tmp";
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error("cannot create " + tmp);
+  const hid_t group = H5Gcreate2(file, "flow_curve", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const hsize_t n = columns[k].size();
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t set = H5Dcreate2(group, names[k].c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, columns[k].data());
+    H5Dclose(set);
+    H5Sclose(space);
+  }
+  H5Gclose(group);
+  H5Fclose(file);
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
+  const ParticleScene ps = readParticleScene(scene, true);
+  const std::vector<double> rates = flowCurveRates(scene);
+  const int workers = static_cast<int>(scene.integer(
+      "flowcurve.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
+      closed(1, 256)));
+  std::filesystem::create_directories(outDir);
+  const std::string sceneText = scene.toToml();
+  std::vector<Json> points(rates.size());
+  std::vector<std::string> errors(rates.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex printLock;
+  auto worker = [&]() {
+    omp_set_num_threads(1);
+    for (std::size_t k = next++; k < rates.size(); k = next++) {
+      try {
+        const std::string dir = (std::filesystem::path(outDir) / fmt::format("rate_{:02d}", k)).string();
+        std::filesystem::create_directories(dir);
+        particle::SystemParams system = ps.system;
+        system.seed = ps.system.seed + k;  // independent samples for the fit
+        particle::ShearRunOptions o = shearOptions(ps, rates[k]);
+        o.progress = false;
+        o.scene = sceneText + fmt::format("\n# flow-curve point {} rate {}\n", k, rates[k]);
+        o.h5mdPath = dir + "/shear.h5";
+        o.checkpointPath = dir + "/checkpoint.bin";
+        if (fresh) std::filesystem::remove(o.checkpointPath);
+        const particle::ShearRunResult run = particle::runShear(system, ps.integrator, o);
+        // steady state from the data: never earlier than the scene's transient strain
+        const auto& stress = run.series["stress_xy"];
+        const auto firstUser = static_cast<std::size_t>(run.stages.front().firstSample);
+        const SteadyState steady = detectSteadyState(stress, firstUser);
+        particle::StageResult stage = particle::summarizeWindow(
+            run.series, steady.start, stress.size() - steady.start, ps.blocks, rates[k], system);
+        stage.steps = run.steps;
+        stage.wallSeconds = run.wallSeconds;
+        stage.nsPerParticleStep = run.nsPerParticleStep;
+        Json point = stageJson(stage);
+        point["steady_start_strain"] = run.series.strain[steady.start];
+        point["drift_sigma"] = steady.driftSigma;
+        point["stationary"] = steady.stationary;
+        point["seed"] = system.seed;
+        writeJsonFile(dir, point);
+        points[k] = point;
+        const std::lock_guard<std::mutex> lock(printLock);
+        std::fprintf(stderr, "flowcurve: rate %.4g  stress_xy %.5g +- %.2g  (%s, %.1f s)\n", rates[k],
+                     stage.means.at("stress_xy").mean, stage.means.at("stress_xy").sem,
+                     steady.stationary ? "stationary" : "NOT stationary", run.wallSeconds);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(rates.size())); ++w) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  for (std::size_t k = 0; k < rates.size(); ++k) {
+    if (!errors[k].empty()) throw std::runtime_error(fmt::format("rate {}: {}", rates[k], errors[k]));
+  }
+  Json summary;
+  summary["command"] = "flowcurve";
+  summary["points"] = points;
+  double wall = 0;
+  for (const auto& p : points) wall += p["wall_seconds"].get<double>();
+  summary["cpu_seconds"] = wall;
+  summary["scene"] = sceneText;
+  std::vector<std::string> names = {"rate", "stress_xy", "stress_xy_sem", "stress_xy_virial",
+                                    "stress_xy_virial_sem", "pressure", "pressure_sem",
+                                    "energy_per_particle", "energy_per_particle_sem", "z", "z_sem"};
+  std::vector<std::vector<double>> columns(names.size());
+  for (const auto& p : points) {
+    columns[0].push_back(p["rate"].get<double>());
+    for (std::size_t c = 1; c < names.size(); c += 2) {
+      const auto& v = p[names[c]];
+      columns[c].push_back(v["mean"].is_null() ? NAN : v["mean"].get<double>());
+      columns[c + 1].push_back(v["sem"].is_null() ? NAN : v["sem"].get<double>());
+    }
+  }
+  writeTable((std::filesystem::path(outDir) / "flowcurve.h5").string(), names, columns);
+  writeJsonFile(outDir, summary);
+  return summary;
+}
+
+}  // namespace rheoband::coupling
