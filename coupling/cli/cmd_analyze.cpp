@@ -1,4 +1,4 @@
-// rheoband analyze TRAJ --out DIR: rheoband's observables on an existing LAMMPS dump (S(q) and
+// rheoband analyze TRAJ --out DIR: rheoband's observables on an existing LAMMPS dump or GSD file (S(q) and
 // partials, y-profiles, band analysis, non-affine dynamics when the dump can be unwrapped), so
 // LAMMPS runs get the same analysis without rerunning anything.
 #include <cmath>
@@ -15,6 +15,7 @@
 #include "coupling/summary.hpp"
 #include "particle/observables/band_analysis.hpp"
 #include "particle/observables/flow_profiles.hpp"
+#include "particle/observables/gsd_reader.hpp"
 #include "particle/observables/lammps_dump_reader.hpp"
 #include "particle/observables/non_affine_dynamics.hpp"
 #include "particle/observables/snapshot_export.hpp"
@@ -65,11 +66,9 @@ Json fitJson(const p::TanhPairFit& f) {
 }
 
 int run(const AnalyzeOptions& o) {
-  if (o.trajectory.size() >= 4 && o.trajectory.substr(o.trajectory.size() - 4) == ".gsd")
-    throw std::invalid_argument(fmt::format(
-        "analyze trajectory '{}': GSD input is not supported yet; allowed: a LAMMPS text dump",
-        o.trajectory));
-  const auto frames = p::readLammpsDump(o.trajectory, {o.every, 0});
+  const bool isGsd = o.trajectory.size() >= 4 && o.trajectory.substr(o.trajectory.size() - 4) == ".gsd";
+  const auto frames = isGsd ? p::readGsd(o.trajectory, {o.every, 0})
+                            : p::readLammpsDump(o.trajectory, {o.every, 0});
   const double length = frames.front().box.length();
   for (const auto& f : frames)
     if (f.box.length() != length || f.state.size() != frames.front().state.size())
@@ -190,7 +189,7 @@ void registerAnalyze(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "analyze", "S(q), profiles, bands and non-affine dynamics of a LAMMPS dump (docs/observables.md)");
   cmd->add_option("trajectory", o->trajectory,
-                  "LAMMPS text dump: columns id type x y [vx vy] radius|diameter; type 1 small, 2 large")
+                  "LAMMPS text dump (columns id type x y [vx vy] radius|diameter; type 1 small, 2 large) or a .gsd file (HOOMD schema)")
       ->required();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--rate", o->rate, "imposed shear rate (needed for local rates, bands, dynamics)");

@@ -7,5 +7,6 @@ target_sources(rheoband_particle PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/band_analysis.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_export.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lammps_dump_reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gsd_reader.cpp
 )
 target_link_libraries(rheoband_particle PUBLIC PkgConfig::FFTW3 PRIVATE Eigen3::Eigen)

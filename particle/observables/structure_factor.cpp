@@ -283,7 +283,9 @@ void StructureFactor::sample(const ParticleState& state, const LeesEdwardsBox& b
   const double n = static_cast<double>(state.size());
   for (std::size_t i = 0; i < m.h.size(); ++i) {
     const double q = std::hypot(m.qx[i], m.qy[i]);
-    const auto b = static_cast<std::size_t>(q / binWidth_);
+    // Bins are centred on multiples of the width, so the many |q| that are exact multiples of
+    // 2 pi / L (the default width) sit mid-bin rather than on an edge where rounding decides.
+    const auto b = static_cast<std::size_t>(q / binWidth_ + 0.5);
     if (b >= count_.size()) continue;
     const double weight = m.h[i] == 0 ? 1.0 : 2.0;  // the mirror -q of an h > 0 vector
     const auto& r0 = m.rho0[i];

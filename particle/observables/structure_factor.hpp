@@ -24,7 +24,8 @@ enum class StructureFactorMethod { kFft, kDirect };
 
 struct StructureFactorOptions {
   double qMax = 10.0;          // largest |q| evaluated
-  double binWidth = 0.0;       // radial bin width; 0: 2 pi / L of the first sample
+  double binWidth = 0.0;       // radial bin width w (bin b: |q| in [(b - 1/2) w, (b + 1/2) w));
+                               // 0: 2 pi / L of the first sample
   StructureFactorMethod method = StructureFactorMethod::kFft;
   int assignmentOrder = 4;     // B-spline window: 2 cloud-in-cell, 3 TSC, 4 PCS
   bool interlace = true;       // second grid shifted by half a cell cancels the odd aliases

@@ -6,3 +6,9 @@ add_rheoband_test(test_observables_bands SOURCES test_band_analysis.cpp LIBS rhe
 add_rheoband_test(test_observables_export SOURCES test_snapshot_export.cpp LIBS rheoband_particle)
 target_compile_definitions(test_observables_export PRIVATE
   RHEOBAND_OBS_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# The command line on the fixture: summary keys, the partial identity, the GSD round trip.
+add_test(NAME observables_analyze_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_analyze.py $<TARGET_FILE:rheoband>
+          ${CMAKE_CURRENT_SOURCE_DIR}/fixtures ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(observables_analyze_cli PROPERTIES LABELS unit)

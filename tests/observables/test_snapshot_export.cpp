@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "particle/observables/gsd_reader.hpp"
 #include "particle/observables/lammps_dump_reader.hpp"
 #include "particle/observables/snapshot_export.hpp"
 #include "particle/observables/structure_factor.hpp"
@@ -138,7 +139,10 @@ TEST(GsdWriter, FileFollowsTheGsdLayoutWithTwoDimensionsAndTiltAsAFraction) {
     writer.append(s, box, 500);
   }
   std::ifstream in(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.seekg(0, std::ios::end);
+  std::vector<char> bytes(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   std::filesystem::remove(path);
   ASSERT_GE(bytes.size(), 256u);
   auto read = [&](std::size_t at, auto& value) { std::memcpy(&value, bytes.data() + at, sizeof value); };
@@ -229,6 +233,53 @@ TEST(LammpsDump, ReadsADumpWrittenByLammpsItself) {
   ASSERT_FALSE(r.q.empty());
   for (std::size_t b = 0; b < r.q.size(); ++b)
     EXPECT_NEAR(r.S[b], 0.5 * (r.S00[b] + r.S11[b]) + r.S01[b], 1e-12 * (1.0 + r.S[b]));
+}
+
+TEST(GsdReader, ReadsBackWhatGsdWriterWrote) {
+  const double length = 14.0;
+  const std::string path = tempPath("roundtrip.gsd");
+  LeesEdwardsBox box(length);
+  box.setStrain(2.35);  // wrapped tilt 0.35 L
+  const ParticleState s = randomState(40, length, 8);
+  {
+    GsdWriter writer(path);
+    writer.append(s, box, 7);
+  }
+  const auto frames = readGsd(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(frames.size(), 1u);
+  const auto& f = frames.front();
+  EXPECT_EQ(f.timestep, 7);
+  EXPECT_NEAR(f.box.wrappedOffset(), box.wrappedOffset(), 1e-5);
+  ASSERT_EQ(f.state.size(), s.size());
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    EXPECT_EQ(f.state.species[j], s.species[j]);
+    EXPECT_NEAR(f.state.diameter[j], s.diameter[j], 1e-6);
+    EXPECT_NEAR(f.state.vy[j], s.vy[j], 1e-6);
+    EXPECT_NEAR(separation(box, s.x[j], s.y[j], f.state.x[j], f.state.y[j]), 0.0, 1e-4);
+  }
+}
+
+TEST(GsdReader, ReadsAFileWrittenByTheOfficialGsdLibrary) {
+  // fixtures/hoomd_frames.gsd from fixtures/make_gsd_fixture.py (python3-gsd 2.7, layer 2.0)
+  const auto frames = readGsd(std::string(RHEOBAND_OBS_FIXTURES) + "/hoomd_frames.gsd");
+  ASSERT_EQ(frames.size(), 2u);
+  const double px[6] = {-4.0, -1.0, 0.5, 2.0, 3.5, 4.9}, py[6] = {-4.5, -2.0, 0.0, 1.5, 3.0, 4.9};
+  const double tilts[2] = {0.3, -0.2};
+  for (std::size_t f = 0; f < 2; ++f) {
+    const auto& fr = frames[f];
+    EXPECT_EQ(fr.timestep, static_cast<long long>(1000 * f));
+    EXPECT_NEAR(fr.tiltXy, tilts[f] * 10.0, 1e-6);  // the factor becomes a length
+    LeesEdwardsBox box(10.0);
+    box.setStrain(tilts[f]);
+    ASSERT_EQ(fr.state.size(), 6u);
+    for (std::size_t j = 0; j < 6; ++j) {
+      EXPECT_EQ(fr.state.species[j], j % 2);
+      EXPECT_NEAR(fr.state.diameter[j], j % 2 == 0 ? 1.0 : 1.4, 1e-6);
+      EXPECT_NEAR(fr.state.vx[j], 0.1 * static_cast<double>(j), 1e-6);
+      EXPECT_NEAR(separation(box, px[j] + 5.0, py[j] + 5.0, fr.state.x[j], fr.state.y[j]), 0.0, 1e-5);
+    }
+  }
 }
 
 }  // namespace

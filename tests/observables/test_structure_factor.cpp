@@ -174,12 +174,12 @@ TEST(StructureFactor, RadialBinsOfTheLatticeHoldNTimesTheirShareOfBraggVectors) 
   ASSERT_FALSE(r.q.empty());
   std::size_t peakBin = r.q.size();
   for (std::size_t b = 0; b < r.q.size(); ++b) {
-    const double bin = std::floor(r.q[b] / width);
+    const double bin = std::floor(r.q[b] / width + 0.5);  // bins centred on multiples of the width
     double inBin = 0.0;  // Bragg vectors of the full plane in this bin
     for (const auto& g : bragg)
-      if (std::floor(g.first / width) == bin) inBin += g.second;
+      if (std::floor(g.first / width + 0.5) == bin) inBin += g.second;
     EXPECT_NEAR(r.S[b], n * inBin / r.vectors[b], 1e-9 * n);
-    if (bin == std::floor(bragg.front().first / width)) peakBin = b;
+    if (bin == std::floor(bragg.front().first / width + 0.5)) peakBin = b;
   }
   // The first shell is the largest S of the window: q* is its bin, S* its value.
   ASSERT_LT(peakBin, r.q.size());
