@@ -12,15 +12,15 @@ namespace rheoband::particle {
 
 namespace {
 
-// Folds a position into the cell a1 = (L, 0), a2 = (tilt, L) with lower corner (lo, lo):
-// returns the position with fractional coordinates in [0, 1).
-void foldTriclinic(double& x, double& y, double length, double tilt, double lo) {
-  double f2 = (y - lo) / length;
-  double f1 = (x - lo - tilt * f2) / length;
+// Folds a position into the cell {origin + f1 a1 + f2 a2, 0 <= f1, f2 < 1} with a1 = (L, 0),
+// a2 = (tilt, L), by whole lattice vectors only (so the periodic configuration is unchanged).
+void foldTriclinic(double& x, double& y, double length, double tilt, double originX, double originY) {
+  double f2 = (y - originY) / length;
+  double f1 = (x - originX - tilt * f2) / length;
   f2 -= std::floor(f2);
   f1 -= std::floor(f1);
-  y = lo + f2 * length;
-  x = lo + f1 * length + tilt * f2;
+  y = originY + f2 * length;
+  x = originX + f1 * length + tilt * f2;
 }
 
 constexpr std::uint64_t kGsdMagic = 0x65DF65DF65DF65DFULL;
@@ -53,7 +53,7 @@ void writeLammpsDump(std::ostream& out, const ParticleState& state, const LeesEd
   out << "ITEM: ATOMS id type x y vx vy radius\n";
   for (std::size_t j = 0; j < state.size(); ++j) {
     double x = state.x[j], y = state.y[j];
-    foldTriclinic(x, y, length, xy, 0.0);
+    foldTriclinic(x, y, length, xy, 0.0, 0.0);  // LAMMPS: the cell spans (xlo, ylo) + f a
     out << fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", state.id[j],
                        state.species[j] == 0 ? 1 : 2, x, y, state.vx[j], state.vy[j],
                        0.5 * state.diameter[j]);
@@ -103,9 +103,10 @@ void GsdWriter::append(const ParticleState& state, const LeesEdwardsBox& box, st
   std::vector<float> position(3 * static_cast<std::size_t>(n), 0.0F), velocity(position.size(), 0.0F),
       diameter(n);
   for (std::size_t j = 0; j < n; ++j) {
-    // HOOMD boxes are centred on the origin.
+    // HOOMD boxes are centred: the cell is f a1 + f a2 with -1/2 <= f < 1/2, whose corner is
+    // -(a1 + a2)/2. Translating every particle by (-L/2, -L/2) first keeps the picture centred.
     double x = state.x[j] - 0.5 * length, y = state.y[j] - 0.5 * length;
-    foldTriclinic(x, y, length, tilt, -0.5 * length);
+    foldTriclinic(x, y, length, tilt, -0.5 * (length + tilt), -0.5 * length);
     typeId[j] = state.species[j] == 0 ? 0U : 1U;
     position[3 * j] = static_cast<float>(x);
     position[3 * j + 1] = static_cast<float>(y);

@@ -76,6 +76,26 @@ TEST(LammpsDump, WrittenFramesReadBackAsTheSamePeriodicConfiguration) {
       writeLammpsDump(out, states.back(), box, 1000 * f);
     }
   }
+  {
+    // As written: every atom inside the triclinic cell, x - xy y / Ly in [0, Lx).
+    std::ifstream in(path);
+    std::string line;
+    std::size_t frame = 0, atoms = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
+      const double xy = boxes[frame++].wrappedOffset();
+      for (int a = 0; a < 50 && std::getline(in, line); ++a, ++atoms) {
+        std::istringstream row(line);
+        double id = 0, type = 0, x = 0, y = 0;
+        row >> id >> type >> x >> y;
+        EXPECT_GE(y, 0.0);
+        EXPECT_LT(y, length);
+        EXPECT_GE(x - xy * y / length, -1e-12);
+        EXPECT_LT(x - xy * y / length, length + 1e-12);
+      }
+    }
+    EXPECT_EQ(atoms, 100u);
+  }
   const auto frames = readLammpsDump(path);
   std::filesystem::remove(path);
   ASSERT_EQ(frames.size(), 2u);
@@ -199,6 +219,12 @@ TEST(GsdWriter, FileFollowsTheGsdLayoutWithTwoDimensionsAndTiltAsAFraction) {
       const double x = p[3 * j] + 0.5 * length, y = p[3 * j + 1] + 0.5 * length;
       EXPECT_NEAR(separation(box, s.x[j], s.y[j], x, y), 0.0, 1e-4);
       EXPECT_EQ(p[3 * j + 2], 0.0F);
+      // inside HOOMD's centred triclinic box: fractional coordinates in [-1/2, 1/2)
+      const double f2 = p[3 * j + 1] / length, f1 = (p[3 * j] - b[3] * length * f2) / length;
+      EXPECT_GE(f2, -0.5 - 1e-6);
+      EXPECT_LT(f2, 0.5 + 1e-6);
+      EXPECT_GE(f1, -0.5 - 1e-6);
+      EXPECT_LT(f1, 0.5 + 1e-6);
     }
   }
   std::uint64_t step = 0;
