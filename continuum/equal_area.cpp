@@ -48,6 +48,35 @@ double bisect(F&& f, double a, double b) {
   return 0.5 * (a + b);
 }
 
+// Root of f on [a, b] (sign change) by Newton steps with derivative df, falling back to
+// bisection whenever a step leaves the bracket or does not shrink it fast enough.
+template <class F, class D>
+double safeNewton(F&& f, D&& df, double a, double b) {
+  double fa = f(a);
+  double x = 0.5 * (a + b);
+  for (int it = 0; it < 100; ++it) {
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx < 0.0) == (fa < 0.0)) {
+      a = x;
+      fa = fx;
+    } else {
+      b = x;
+    }
+    const double width = std::abs(b - a);
+    if (width <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) {
+      break;
+    }
+    const double d = df(x);
+    double next = d != 0.0 ? x - fx / d : 0.5 * (a + b);
+    const double lo = std::min(a, b), hi = std::max(a, b);
+    if (!(next > lo && next < hi)) next = 0.5 * (a + b);
+    if (std::abs(next - x) < 1e-3 * std::numeric_limits<double>::epsilon() * std::abs(x)) return next;
+    x = next;
+  }
+  return x;
+}
+
 }  // namespace
 
 double weightedArea(const FlowCurve& curve, const Gradient& gradient, double stress, double a,
@@ -57,7 +86,7 @@ double weightedArea(const FlowCurve& curve, const Gradient& gradient, double str
                                                0.7966664774136267, 0.9602898564975363};
   static constexpr std::array<double, 4> kW = {0.3626837833783620, 0.3137066458778873,
                                                0.2223810344533745, 0.1012285362903763};
-  constexpr int kPanels = 64;
+  constexpr int kPanels = 24;
   const double h = (b - a) / kPanels;
   double sum = 0.0;
   for (int p = 0; p < kPanels; ++p) {
@@ -83,15 +112,16 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
   const double rootHi = std::isfinite(hi) ? 10.0 * hi : hi;
   // Linear and logarithmic samples, so that structure at very small rates (a regularized yield
   // stress) is seen as well as structure at the curve's own scale.
-  std::vector<double> gs;
-  constexpr int kSamples = 4000;
-  for (int i = 0; i <= kSamples; ++i) gs.push_back(scanLo + (scanHi - scanLo) * i / kSamples);
+  std::vector<double> lin, logs;
+  constexpr int kSamples = 600;
+  for (int i = 0; i <= kSamples; ++i) lin.push_back(scanLo + (scanHi - scanLo) * i / kSamples);
   if (scanHi > 0.0) {
     const double logLo = std::log(std::max(scanLo, 0.0) > 0.0 ? scanLo : 1e-9 * scale);
     const double logHi = std::log(scanHi);
-    for (int i = 0; i <= kSamples; ++i) gs.push_back(std::exp(logLo + (logHi - logLo) * i / kSamples));
+    for (int i = 0; i <= kSamples; ++i) logs.push_back(std::exp(logLo + (logHi - logLo) * i / kSamples));
   }
-  std::sort(gs.begin(), gs.end());
+  std::vector<double> gs(lin.size() + logs.size());
+  std::merge(lin.begin(), lin.end(), logs.begin(), logs.end(), gs.begin());
   gs.erase(std::unique(gs.begin(), gs.end()), gs.end());
 
   // First local maximum, then the local minimum after it.
@@ -112,16 +142,16 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
 
   const double sTop = curve.stress(gMax);
   const double sBottom = std::max(curve.stress(gMin), curve.stress(scanLo));
-  auto lowRoot = [&](double s) {
-    return bisect([&](double g) { return curve.stress(g) - s; }, scanLo, gMax);
-  };
+  auto stressMinus = [&](double s) { return [&curve, s](double g) { return curve.stress(g) - s; }; };
+  auto slopeOf = [&](double g) { return curve.slope(g); };
+  auto lowRoot = [&](double s) { return safeNewton(stressMinus(s), slopeOf, scanLo, gMax); };
   auto highRoot = [&](double s) -> double {
     double b = std::max(2.0 * gMin, gMin + scale);
     while (curve.stress(b) < s) {
       if (b >= rootHi) return std::numeric_limits<double>::quiet_NaN();
       b = std::min(rootHi, 2.0 * b);
     }
-    return bisect([&](double g) { return curve.stress(g) - s; }, gMin, b);
+    return safeNewton(stressMinus(s), slopeOf, gMin, b);
   };
   auto area = [&](double s) {
     const double gh = highRoot(s);
@@ -132,7 +162,17 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
   const double aBottom = area(sBottom);
   const double aTop = area(sTop);
   if (!(aBottom > 0.0 && aTop < 0.0)) return std::nullopt;
-  const double s = bisect(area, sBottom, sTop);
+  // d area / d stress = -integral of the weight (the integrand vanishes at both roots).
+  auto areaSlope = [&](double s) {
+    const double gh = highRoot(s);
+    if (std::isnan(gh)) return 0.0;
+    const double gl = lowRoot(s);
+    double w = 0.0;
+    constexpr int kPoints = 32;
+    for (int i = 0; i < kPoints; ++i) w += gradient.areaWeight(gl + (i + 0.5) * (gh - gl) / kPoints);
+    return -w * (gh - gl) / kPoints;
+  };
+  const double s = safeNewton(area, areaSlope, sBottom, sTop);
   Binodal b;
   b.stress = s;
   b.rateLow = lowRoot(s);

@@ -71,7 +71,7 @@ int jacobianFn(N_Vector xv, N_Vector /*fv*/, SUNMatrix jac, void* data, N_Vector
   auto& hp = *static_cast<HalfPeriod*>(data);
   ++hp.jacobians;
   hp.fillRates(N_VGetArrayPointer(xv));
-  SUNMatZero(jac);
+  // kinLsSetup has zeroed the matrix.
   const int n = hp.m - 1;
   for (int j = 0; j < n; ++j) {
     for (int side = 0; side < 2; ++side) {
@@ -235,7 +235,8 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
       std::max({std::abs(binodal->stress),
                 p.curve->stress(binodal->spinodalLow) - p.curve->stress(binodal->spinodalHigh),
                 1e-300});
-  N_VConst(1.0 / (deltaG * halfPeriod), uScale.get());
+  // Scaled so that a unit scaled step changes the rates by about deltaG.
+  N_VConst(1.0 / (deltaG * h), uScale.get());
   N_VConst(1.0 / stressScale, fScale.get());
   // The cell stress carries kappa/h^2 times the rates: its round-off bounds the attainable
   // residual.
@@ -248,7 +249,11 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   const double roundOff = 8.0 * std::numeric_limits<double>::epsilon() *
                           (stressScale + 6.0 * kappaMax / (h * h) * (gMax + uMax / h)) /
                           stressScale;
+  // Newton is asked for the requested tolerance; when round-off keeps the residual above it,
+  // KINSOL stops on the step length instead (the rates then change by ~16 eps relative), and the
+  // state is accepted if the residual is within the round-off bound.
   const double ftol = std::max(opt.tolerance, roundOff);
+  const double stepTol = 16.0 * std::numeric_limits<double>::epsilon() * m;
 
   void* kin = KINCreate(ctx);
   struct KinDeleter {
@@ -262,9 +267,9 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   detail::check(KINSetLinearSolver(kin, ls.get(), jac.get()), "KINSetLinearSolver");
   detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
   detail::check(KINSetErrHandlerFn(kin, silentErrors, nullptr), "KINSetErrHandlerFn");
-  detail::check(KINSetFuncNormTol(kin, ftol), "KINSetFuncNormTol");
-  detail::check(KINSetScaledStepTol(kin, 1e-15), "KINSetScaledStepTol");
-  detail::check(KINSetMaxSetupCalls(kin, 1), "KINSetMaxSetupCalls");  // full Newton
+  detail::check(KINSetFuncNormTol(kin, opt.tolerance), "KINSetFuncNormTol");
+  detail::check(KINSetScaledStepTol(kin, stepTol), "KINSetScaledStepTol");
+  detail::check(KINSetMaxSetupCalls(kin, opt.maxSetupCalls), "KINSetMaxSetupCalls");
   detail::check(KINSetNumMaxIters(kin, opt.maxIterations), "KINSetNumMaxIters");
   auto setFromRates = [&](const std::vector<double>& g) {
     double gm = 0.0;
@@ -283,12 +288,32 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     for (int j = 0; j < m - 1; ++j) maxF = std::max(maxF, std::abs(hp.s[j + 1] - hp.s[j]));
     return maxF / stressScale;
   };
-  int flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
   long iters = 0, fevals = 0;
-  KINGetNumNonlinSolvIters(kin, &iters);
-  KINGetNumFuncEvals(kin, &fevals);
-  r.newtonIterations = iters;
-  r.functionEvaluations = fevals;
+  // A line search that stalls at the round-off floor of the residual (flag -5, or a tiny step,
+  // flag 2) leaves the state one or two Newton steps short of converged: the smooth part of the
+  // error still contracts quadratically under full steps, so polish with up to three of them.
+  auto newton = [&] {
+    int f = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
+    long it = 0, fe = 0;
+    KINGetNumNonlinSolvIters(kin, &it);
+    KINGetNumFuncEvals(kin, &fe);
+    iters += it;
+    fevals += fe;
+    if (f == KIN_LINESEARCH_NONCONV || f == KIN_STEP_LT_STPTOL) {
+      KINSetNumMaxIters(kin, 3);
+      KINSetScaledStepTol(kin, 0.0);
+      const int g = KINSol(kin, x.get(), KIN_NONE, uScale.get(), fScale.get());
+      KINGetNumNonlinSolvIters(kin, &it);
+      KINGetNumFuncEvals(kin, &fe);
+      iters += it;
+      fevals += fe;
+      KINSetNumMaxIters(kin, opt.maxIterations);
+      KINSetScaledStepTol(kin, stepTol);
+      if (g >= 0) f = g;
+    }
+    return f;
+  };
+  int flag = newton();
   if (residualNow() > 10.0 * ftol) {
     // Newton from the guess failed (stiff branches, a poor guess): relax the mirrored guess with
     // the constrained Allen-Cahn flow (which preserves the mirror symmetry) and polish again.
@@ -303,15 +328,12 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     const TransientResult tr = relaxConstrained(q, full, to);
     r.relaxationSteps = tr.steps;
     setFromRates(std::vector<double>(tr.g.begin() + m, tr.g.end()));
-    flag = KINSol(kin, x.get(), KIN_LINESEARCH, uScale.get(), fScale.get());
-    long more = 0;
-    KINGetNumNonlinSolvIters(kin, &more);
-    iters += more;
-    KINGetNumFuncEvals(kin, &fevals);
-    r.newtonIterations = iters;
-    r.functionEvaluations += fevals;
+    flag = newton();
   }
+  r.newtonIterations = iters;
+  r.functionEvaluations = fevals;
   r.jacobianEvaluations = hp.jacobians;
+  r.solverFlag = flag;
 
   // Final state.
   r.residual = residualNow();

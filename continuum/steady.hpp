@@ -29,6 +29,9 @@ struct SteadyOptions {
   int bandPairs = 1;            // n: the half period is L / (2 n)
   double tolerance = 1e-12;     // max |stress difference| / stress scale (floored at round-off)
   int maxIterations = 200;
+  // Newton iterations per Jacobian: 1 is full Newton; more reuse the band LU (modified Newton,
+  // cheaper per iteration; KINSOL refreshes the Jacobian when convergence stalls).
+  int maxSetupCalls = 1;
 };
 
 struct SteadyResult {
@@ -54,6 +57,7 @@ struct SteadyResult {
   long newtonIterations = 0;
   long functionEvaluations = 0;
   long jacobianEvaluations = 0;
+  int solverFlag = 0;        // KINSOL's return flag of the last solve
   long relaxationSteps = 0;  // > 0 when Newton needed the relaxation fallback
   double wallSeconds = 0.0;
   // The profile over one full period [0, L), fast band centred at L / (2n) for n = 1, and the

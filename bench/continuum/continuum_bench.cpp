@@ -1,0 +1,174 @@
+// continuum_bench MODE [REFDIR]: error against wall time over grid and tolerance sweeps.
+//   steady-cubic  cubic flow curve, L/w = 70, f = 1/2: errors against the exact tanh profile
+//   steady-bump   0.1 g + 2 g exp(-g), kappa = 2e-3, L = 20, Gamma = 3: errors against the
+//                 40500-cell solution (written to REFDIR/bump_reference.txt for the scipy peer)
+//   transient     momentum form on the cubic from a distorted band pair to t = 0.5: errors
+//                 against a 13500-cell, rtol 1e-12 run (REFDIR/transient_reference.txt)
+// Each line: {"case", "cells", "tolerance", "stress_error", "profile_error", "width_error",
+// "seconds"} with seconds the best of several repeats. The grids are odd divisors of the
+// reference grid, so every coarse cell centre is a reference cell centre.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "continuum/steady.hpp"
+#include "continuum/transient.hpp"
+
+using namespace rheoband::continuum;
+
+namespace {
+
+template <class F>
+double bestSeconds(F&& run) {
+  double best = 1e300;
+  double total = 0.0;
+  for (int rep = 0; rep < 20 && (rep < 3 || total < 0.3); ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, s);
+    total += s;
+  }
+  return best;
+}
+
+void line(const char* name, int cells, double tol, double es, double ep, double ew, double sec) {
+  std::printf(
+      "{\"case\": \"%s\", \"cells\": %d, \"tolerance\": %.3g, \"stress_error\": %.3e, "
+      "\"profile_error\": %.3e, \"width_error\": %.3e, \"seconds\": %.4e}\n",
+      name, cells, tol, es, ep, ew, sec);
+  std::fflush(stdout);
+}
+
+const std::vector<int> kGrids = {180, 300, 500, 900, 1500, 2700, 4500, 8100, 13500};
+
+void steadyCubic() {
+  SteadyProblem p;
+  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
+  p.gradient.kappa0 = 1e-2;
+  const double w = std::sqrt(2.0 * p.gradient.kappa0);
+  p.height = 70.0 * w;
+  p.rate = 2.0;
+  for (int cells : kGrids) {
+    for (double tol : {1e-6, 1e-9, 1e-12}) {
+      SteadyOptions o;
+      o.cells = cells;
+      o.tolerance = tol;
+      SteadyResult r;
+      const double sec = bestSeconds([&] { r = solveSteady(p, o); });
+      const double h = p.height / cells;
+      double ep = 0.0;
+      for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
+        const double y = (k + 0.5) * h;
+        ep = std::max(ep, std::abs(r.halfRates[k] - (2.0 + std::tanh((0.25 * p.height - y) / w))));
+      }
+      line("steady-cubic", cells, tol, std::abs(r.selectedStress - 1.0), ep,
+           std::abs(r.interfaceWidth / w - 1.0), sec);
+    }
+  }
+}
+
+void writeProfile(const std::string& path, double height, const std::vector<double>& g,
+                  double stress, double width) {
+  std::ofstream out(path);
+  out.precision(17);
+  out << "# height " << height << " cells " << g.size() << " stress " << stress << " width "
+      << width << "\n";
+  for (double v : g) out << v << "\n";
+}
+
+void steadyBump(const std::string& refDir) {
+  SteadyProblem p;
+  p.curve = std::make_shared<BumpCurve>(0.1, 2.0, 1.0);
+  p.gradient.kappa0 = 2e-3;
+  p.height = 20.0;
+  p.rate = 3.0;
+  constexpr int kRef = 40500;
+  SteadyOptions ro;
+  ro.cells = kRef;
+  ro.tolerance = 1e-14;
+  const SteadyResult ref = solveSteady(p, ro);
+  if (!refDir.empty()) {
+    writeProfile(refDir + "/bump_reference.txt", p.height / 2.0, ref.halfRates, ref.selectedStress,
+                 ref.interfaceWidth);
+  }
+  for (int cells : kGrids) {
+    for (double tol : {1e-6, 1e-9, 1e-12}) {
+      SteadyOptions o;
+      o.cells = cells;
+      o.tolerance = tol;
+      SteadyResult r;
+      const double sec = bestSeconds([&] { r = solveSteady(p, o); });
+      const int ratio = kRef / cells;
+      double ep = 0.0;
+      for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
+        ep = std::max(ep, std::abs(r.halfRates[k] - ref.halfRates[ratio * k + ratio / 2]));
+      }
+      line("steady-bump", cells, tol, std::abs(r.selectedStress - ref.selectedStress), ep,
+           std::abs(r.interfaceWidth / ref.interfaceWidth - 1.0), sec);
+    }
+  }
+}
+
+// g0 = 2 + 0.9 [tanh((y - L/4)/(1.5 w)) - tanh((y - 3L/4)/(1.5 w)) - 1], L = 10, w = sqrt(2 kappa).
+std::vector<double> transientStart(int cells, double height, double w) {
+  std::vector<double> g(cells);
+  for (int i = 0; i < cells; ++i) {
+    const double y = (i + 0.5) * height / cells;
+    g[i] = 2.0 + 0.9 * (std::tanh((y - 0.25 * height) / (1.5 * w)) -
+                        std::tanh((y - 0.75 * height) / (1.5 * w)) - 1.0);
+  }
+  return g;
+}
+
+void transient(const std::string& refDir) {
+  SteadyProblem p;
+  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
+  p.gradient.kappa0 = 1e-2;
+  p.height = 10.0;
+  p.rate = 2.0;
+  const double w = std::sqrt(2.0 * p.gradient.kappa0);
+  constexpr int kRef = 13500;
+  TransientOptions o;
+  o.endTime = 0.5;
+  o.outputTimes = {0.5};
+  o.keepSnapshots = false;
+  o.relativeTolerance = 1e-12;
+  o.absoluteTolerance = 1e-14;
+  const TransientResult ref = integrateMomentum(p, transientStart(kRef, p.height, w), o);
+  if (!refDir.empty()) writeProfile(refDir + "/transient_reference.txt", p.height, ref.g, 0, 0);
+  for (int cells : {180, 300, 500, 900, 1500, 2700, 4500}) {
+    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+      TransientOptions oc = o;
+      oc.relativeTolerance = tol;
+      oc.absoluteTolerance = tol * 1e-2;
+      const auto g0 = transientStart(cells, p.height, w);
+      TransientResult r;
+      const double sec = bestSeconds([&] { r = integrateMomentum(p, g0, oc); });
+      const int ratio = kRef / cells;
+      double ep = 0.0;
+      for (int k = 0; k < cells; ++k) ep = std::max(ep, std::abs(r.g[k] - ref.g[ratio * k + ratio / 2]));
+      line("transient", cells, tol, 0.0, ep, 0.0, sec);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "steady-cubic";
+  const std::string refDir = argc > 2 ? argv[2] : "";
+  if (mode == "steady-cubic") steadyCubic();
+  else if (mode == "steady-bump") steadyBump(refDir);
+  else if (mode == "transient") transient(refDir);
+  else {
+    std::fprintf(stderr, "usage: continuum_bench steady-cubic|steady-bump|transient [REFDIR]\n");
+    return 2;
+  }
+  return 0;
+}
