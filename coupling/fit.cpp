@@ -20,6 +20,9 @@ using Eigen::VectorXd;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A window of the best fit counts as supported by the data when at least this fraction of the
+// parameter sets drawn from the covariance has one too.
+constexpr double kMinWindowSupport = 0.5;
 
 // Standard normals from a fixed generator and Box-Muller, so that resamples are the same on
 // every standard library (std::normal_distribution is implementation-defined).
@@ -48,27 +51,40 @@ class NormalSource {
   bool hasSpare_ = false;
 };
 
-// The fit works in internal coordinates: log(theta) for positive parameters, theta otherwise.
+// The fit works in internal coordinates: log(theta) for positive parameters,
+// log(theta / (u - theta)) for positive ones bounded by u, theta otherwise.
 VectorXd toInternal(const FlowModel& model, const VectorXd& theta) {
   const auto pos = model.positive();
+  const auto up = model.upperBounds();
   VectorXd p = theta;
-  for (Eigen::Index j = 0; j < p.size(); ++j)
-    if (pos[static_cast<std::size_t>(j)]) p(j) = std::log(theta(j));
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (!pos[jj]) continue;
+    p(j) = std::isfinite(up[jj]) ? std::log(theta(j) / (up[jj] - theta(j))) : std::log(theta(j));
+  }
   return p;
 }
 VectorXd toPhysical(const FlowModel& model, const VectorXd& p) {
   const auto pos = model.positive();
+  const auto up = model.upperBounds();
   VectorXd theta = p;
-  for (Eigen::Index j = 0; j < p.size(); ++j)
-    if (pos[static_cast<std::size_t>(j)]) theta(j) = std::exp(p(j));
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (!pos[jj]) continue;
+    theta(j) = std::isfinite(up[jj]) ? up[jj] / (1.0 + std::exp(-p(j))) : std::exp(p(j));
+  }
   return theta;
 }
 // d theta / d p, diagonal.
 VectorXd internalJacobian(const FlowModel& model, const VectorXd& theta) {
   const auto pos = model.positive();
+  const auto up = model.upperBounds();
   VectorXd d = VectorXd::Ones(theta.size());
-  for (Eigen::Index j = 0; j < d.size(); ++j)
-    if (pos[static_cast<std::size_t>(j)]) d(j) = theta(j);
+  for (Eigen::Index j = 0; j < d.size(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (!pos[jj]) continue;
+    d(j) = std::isfinite(up[jj]) ? theta(j) * (1.0 - theta(j) / up[jj]) : theta(j);
+  }
   return d;
 }
 
@@ -229,9 +245,11 @@ std::vector<VectorXd> resampleParameters(const FlowModel& model, const VectorXd&
 
 std::optional<WindowEstimate> estimateWindow(const FlowModel& model, const VectorXd& theta,
                                              const MatrixXd& cov, double lo, double hi,
-                                             int draws, std::uint64_t seed) {
-  const auto best =
-      findUnstableWindow([&](double g) { return model.slope(g, theta); }, lo, hi);
+                                             double dataLo, double dataHi, int draws,
+                                             std::uint64_t seed) {
+  constexpr int kGrid = 400;
+  const auto best = findUnstableWindow([&](double g) { return model.slope(g, theta); }, lo, hi,
+                                       kGrid, dataLo, dataHi);
   if (!best) return std::nullopt;
   WindowEstimate w;
   w.best = *best;
@@ -239,7 +257,8 @@ std::optional<WindowEstimate> estimateWindow(const FlowModel& model, const Vecto
   std::vector<double> highs;
   const auto samples = resampleParameters(model, theta, cov, draws, seed);
   for (const auto& s : samples) {
-    const auto win = findUnstableWindow([&](double g) { return model.slope(g, s); }, lo, hi);
+    const auto win = findUnstableWindow([&](double g) { return model.slope(g, s); }, lo, hi,
+                                        kGrid, dataLo, dataHi);
     if (!win) continue;
     lows.push_back(win->low);
     highs.push_back(win->high);
@@ -285,6 +304,7 @@ Json windowJson(const std::optional<WindowEstimate>& w) {
   j["high"] =
       end(w->best.high, w->highSem, w->resampledHighMean, w->highQuantiles, w->best.highOpen);
   j["fraction_of_draws_with_window"] = number(w->fractionWithWindow);
+  j["supported"] = w->draws > 0 ? Json(w->fractionWithWindow >= kMinWindowSupport) : Json(nullptr);
   j["draws"] = w->draws;
   return j;
 }
@@ -363,7 +383,8 @@ FitOptions fitOptionsFromScene(const Scene& scene) {
 // ------------------------------------------------------------------------ window
 
 std::optional<UnstableWindow> findUnstableWindow(const std::function<double(double)>& slope,
-                                                 double lo, double hi, int gridPoints) {
+                                                 double lo, double hi, int gridPoints,
+                                                 double overlapLo, double overlapHi) {
   if (!(lo > 0.0 && hi > lo) || gridPoints < 2) return std::nullopt;
   std::vector<double> g(static_cast<std::size_t>(gridPoints));
   std::vector<bool> neg(g.size());
@@ -393,7 +414,7 @@ std::optional<UnstableWindow> findUnstableWindow(const std::function<double(doub
     w.low = w.lowOpen ? lo : bisectRoot(slope, g[i - 1], g[i]);
     w.high = w.highOpen ? hi : bisectRoot(slope, g[k], g[k + 1]);
     const double width = std::log(w.high / w.low);
-    if (width > bestWidth) {
+    if (width > bestWidth && w.high >= overlapLo && w.low <= overlapHi) {
       bestWidth = width;
       best = w;
     }
@@ -499,7 +520,8 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
     }
     fit.window = estimateWindow(model, fit.parameters, fit.covariance,
                                 gMin / options.windowExtrapolation,
-                                gMax * options.windowExtrapolation, options.draws, options.seed);
+                                gMax * options.windowExtrapolation, gMin, gMax, options.draws,
+                                options.seed);
   }
   return fit;
 }
@@ -548,11 +570,19 @@ FitReport fitFlowCurve(const std::vector<FlowPoint>& points, const FitOptions& o
           "fit.require_window = true needs a non-monotonic model in fit.models (given: {})",
           fmt::join(options.models, ", ")));
     for (const auto& f : report.fits)
-      if (f.model == report.bestNonMonotonic && !f.window)
-        throw std::invalid_argument(fmt::format(
-            "the best non-monotonic fit, {}, has no unstable window (d sigma/d gdot < 0) in "
-            "{}; fit.require_window = true needs one",
-            f.model, describeInterval(report.windowSearchLow, report.windowSearchHigh)));
+      if (f.model == report.bestNonMonotonic) {
+        if (!f.window)
+          throw std::invalid_argument(fmt::format(
+              "the best non-monotonic fit, {}, has no unstable window (d sigma/d gdot < 0) in "
+              "{}; fit.require_window = true needs one",
+              f.model, describeInterval(report.windowSearchLow, report.windowSearchHigh)));
+        if (f.window->draws > 0 && !(f.window->fractionWithWindow >= kMinWindowSupport))
+          throw std::invalid_argument(fmt::format(
+              "the unstable window {} of the best non-monotonic fit, {}, appears in only {:.0f} % "
+              "of {} resampled parameter sets; fit.require_window = true needs at least {:.0f} %",
+              describeInterval(f.window->best.low, f.window->best.high), f.model,
+              100.0 * f.window->fractionWithWindow, f.window->draws, 100.0 * kMinWindowSupport));
+      }
   }
   return report;
 }
@@ -789,9 +819,19 @@ std::optional<UnstableWindow> FittedCurve::unstableWindow(double lo, double hi) 
 
 std::vector<FittedCurve> FittedCurve::resample(int draws, std::uint64_t seed) const {
   std::vector<FittedCurve> out;
-  for (auto& t : resampleParameters(*form_, parameters_, covariance_, draws, seed))
+  for (auto& t : resampleParameters(*form_, parameters_, covariance_, draws, seed)) {
     out.emplace_back(model_, t, covariance_);
+    out.back().rateRange_ = rateRange_;
+  }
   return out;
+}
+
+std::map<std::string, double> FittedCurve::parameterMap() const {
+  std::map<std::string, double> m;
+  const auto names = form_->parameterNames();
+  for (std::size_t j = 0; j < names.size(); ++j)
+    m[names[j]] = parameters_(static_cast<Eigen::Index>(j));
+  return m;
 }
 
 std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
@@ -825,9 +865,11 @@ std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
   }
   const auto pos = form->positive();
   for (Eigen::Index i = 0; i < k; ++i)
-    if (pos[static_cast<std::size_t>(i)] && !(theta(i) > 0.0))
-      fail(fmt::format("parameters.{} = {} is outside the allowed range (0, inf)",
-                       names[static_cast<std::size_t>(i)], theta(i)));
+    if (pos[static_cast<std::size_t>(i)] &&
+        !(theta(i) > 0.0 && theta(i) <= form->upperBounds()[static_cast<std::size_t>(i)]))
+      fail(fmt::format("parameters.{} = {} is outside the allowed range (0, {}]",
+                       names[static_cast<std::size_t>(i)], theta(i),
+                       form->upperBounds()[static_cast<std::size_t>(i)]));
   MatrixXd cov;
   if (j.contains("covariance") && j["covariance"].is_array()) {
     const Json& c = j["covariance"];
@@ -843,7 +885,15 @@ std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
       }
     }
   }
-  return std::make_unique<FittedCurve>(model, theta, cov);
+  auto curve = std::make_unique<FittedCurve>(model, theta, cov);
+  if (j.contains("rate_range")) {
+    const Json& r = j["rate_range"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+        !(r[0].get<double>() > 0.0 && r[1].get<double>() >= r[0].get<double>()))
+      fail(fmt::format("rate_range = {} is not [low, high] with 0 < low <= high", r.dump()));
+    curve->setRateRange(r[0].get<double>(), r[1].get<double>());
+  }
+  return curve;
 }
 
 }  // namespace rheoband::coupling

@@ -5,6 +5,8 @@
 // chosen curve back through loadFittedCurve.
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,11 +47,14 @@ struct UnstableWindow {
   bool highOpen = false;
 };
 
-// The widest (in log gdot) interval of negative slope inside [lo, hi], located on a log grid of
-// `gridPoints` and refined by bisection to relative precision ~1e-14. Narrower windows than the
-// grid spacing can be missed.
+// The widest (in log gdot) interval of negative slope inside [lo, hi] among those that overlap
+// [overlapLo, overlapHi] (the measured rates: a window wholly outside them is extrapolation),
+// located on a log grid of `gridPoints` and refined by bisection to relative precision ~1e-14.
+// Windows narrower than the grid spacing can be missed.
 std::optional<UnstableWindow> findUnstableWindow(const std::function<double(double)>& slope,
-                                                 double lo, double hi, int gridPoints = 400);
+                                                 double lo, double hi, int gridPoints = 400,
+                                                 double overlapLo = 0.0,
+                                                 double overlapHi = std::numeric_limits<double>::infinity());
 
 // The window of the best-fit parameters with its spread over parametric resamples.
 struct WindowEstimate {
@@ -130,6 +135,10 @@ class FittedCurve {
   const Eigen::VectorXd& parameters() const { return parameters_; }
   const Eigen::MatrixXd& covariance() const { return covariance_; }
   std::optional<UnstableWindow> unstableWindow(double lo, double hi) const;
+  // The rates the curve was fitted on ("rate_range" of the file; [0, inf) when absent).
+  std::pair<double, double> rateRange() const { return rateRange_; }
+  void setRateRange(double lo, double hi) { rateRange_ = {lo, hi}; }
+  std::map<std::string, double> parameterMap() const;
   // `draws` curves with parameters drawn from N(parameters, covariance) (log-normal for the
   // positive ones, as in the fit), reproducible from `seed`, for propagating fit errors.
   std::vector<FittedCurve> resample(int draws, std::uint64_t seed) const;
@@ -139,6 +148,7 @@ class FittedCurve {
   const FlowModel* form_;
   Eigen::VectorXd parameters_;
   Eigen::MatrixXd covariance_;
+  std::pair<double, double> rateRange_{0.0, std::numeric_limits<double>::infinity()};
 };
 
 // Reads a flow_curve.json (or DIR/flow_curve.json) written by runFit. Errors (missing file,

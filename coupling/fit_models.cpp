@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -141,6 +142,11 @@ class Bagnold final : public FlowModel {
 class Attractive : public FlowModel {
  public:
   std::vector<bool> positive() const override { return std::vector<bool>(5, true); }
+  std::vector<double> upperBounds() const override {
+    std::vector<double> u(5, std::numeric_limits<double>::infinity());
+    u[2] = kMaxAttractiveExponent;
+    return u;
+  }
   bool nonMonotonicForm() const override { return true; }
   double stress(double g, const VectorXd& t) const override {
     return t(0) / (1.0 + std::pow(g * t(1), t(2))) + repulsive(g, t);

@@ -3,6 +3,7 @@
 // value, its analytic slope d sigma / d gdot and its analytic gradient with respect to the
 // parameters, and deterministic initial guesses computed from the data for the multi-start fit.
 // The forms are evaluated for gdot > 0 only; FittedCurve extends them to gdot <= 0.
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,6 +27,12 @@ class FlowModel {
   virtual std::vector<std::string> parameterNames() const = 0;
   // True for parameters that must stay positive: the fit works with their logarithm.
   virtual std::vector<bool> positive() const = 0;
+  // Upper bounds of positive parameters (infinity: none). A bounded one is fitted through
+  // log(theta / (upper - theta)); the attractive exponent m is bounded so that a monotonic curve
+  // cannot be fitted by an ever sharper step that leaves a spurious sliver of negative slope.
+  virtual std::vector<double> upperBounds() const {
+    return std::vector<double>(parameterNames().size(), std::numeric_limits<double>::infinity());
+  }
   // True for forms built to be non-monotonic (an attractive branch decaying over tau_a).
   virtual bool nonMonotonicForm() const = 0;
 
@@ -43,6 +50,8 @@ class FlowModel {
 // The registry: "herschel_bulkley", "bagnold", "bagnold_viscous", "attractive_bagnold",
 // "attractive_power". Unknown names throw std::invalid_argument naming the allowed ones.
 const FlowModel& flowModel(std::string_view name);
+// The upper bound of the attractive exponent m.
+constexpr double kMaxAttractiveExponent = 10.0;
 const std::vector<std::string>& flowModelNames();
 
 }  // namespace rheoband::coupling

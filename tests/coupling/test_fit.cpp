@@ -310,6 +310,17 @@ TEST(Window, CubicSlopeRootsAreExact) {
   EXPECT_FALSE(w->lowOpen);
   EXPECT_FALSE(w->highOpen);
   EXPECT_FALSE(rc::findUnstableWindow([](double g) { return g; }, 1e-4, 1e-1).has_value());
+  // Only windows that overlap the measured rates count; among those the widest is reported.
+  const auto twoWindows = [](double g) { return (g - 2e-4) * (g - 3e-4) * (g - 1e-2) * (g - 5e-2); };
+  const auto wide = rc::findUnstableWindow(twoWindows, 1e-5, 1.0);
+  ASSERT_TRUE(wide.has_value());
+  EXPECT_NEAR(wide->low, 1e-2, 1e-14);
+  EXPECT_NEAR(wide->high, 5e-2, 1e-14);
+  const auto measured = rc::findUnstableWindow(twoWindows, 1e-5, 1.0, 400, 1e-4, 1e-3);
+  ASSERT_TRUE(measured.has_value());
+  EXPECT_NEAR(measured->low, 2e-4, 1e-16);
+  EXPECT_NEAR(measured->high, 3e-4, 1e-16);
+  EXPECT_FALSE(rc::findUnstableWindow(twoWindows, 1e-5, 1.0, 400, 1e-3, 5e-3).has_value());
 }
 
 TEST(Window, AttractiveBagnoldWindowIsTheRootPairOfItsPolynomial) {
@@ -415,6 +426,9 @@ TEST(Fit, RunFitWritesSummaryAndALoadableCurve) {
     EXPECT_EQ(curve->slope(g), form.slope(g, fit->parameters));
   }
   EXPECT_EQ((curve->covariance() - fit->covariance).norm(), 0.0);
+  EXPECT_EQ(curve->rateRange().first, pts.front().rate);
+  EXPECT_EQ(curve->rateRange().second, pts.back().rate);
+  EXPECT_EQ(curve->parameterMap().at("tau_a"), fit->parameters(1));
   // Resampled curves are reproducible from the seed.
   const auto a = curve->resample(3, 42);
   const auto b = curve->resample(3, 42);
