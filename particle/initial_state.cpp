@@ -28,7 +28,10 @@ ParticleState relaxedState(const SystemParams& system, const IntegratorParams& i
   SystemParams relax = system;
   relax.u = 0.0;
   relax.damping = system.damping > 0 ? system.damping : 1.0;
-  Simulation sim(relax, integrator, 0.0, randomState(system));
+  // The random start has many deep overlaps: a small, always stable step for the relaxation.
+  IntegratorParams relaxIntegrator = integrator;
+  relaxIntegrator.dt = std::min(integrator.dt, 0.5 * timeStepLimit(relax));
+  Simulation sim(relax, relaxIntegrator, 0.0, randomState(system));
   sim.setOverlapCheck(false);
   sim.computeForces(false);
   for (long long k = 0; k < system.relaxSteps; ++k) sim.step(false);

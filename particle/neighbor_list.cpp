@@ -41,8 +41,10 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
     double sx = s.x[i] - tilt * s.y[i];
     if (sx < 0) sx += length;
     if (sx >= length) sx -= length;
-    const int cx = std::min(cellsX_ - 1, static_cast<int>(sx * invCellX));
-    const int cy = std::min(cellsY_ - 1, static_cast<int>(s.y[i] * invCellY));
+    // clamped: positions are inside the cell (the integrator guarantees it), the clamp only
+    // keeps round-off at the edges in range
+    const int cx = std::clamp(static_cast<int>(sx * invCellX), 0, cellsX_ - 1);
+    const int cy = std::clamp(static_cast<int>(s.y[i] * invCellY), 0, cellsY_ - 1);
     cellOf_[i] = cy * cellsX_ + cx;
   }
   // counting sort: deterministic, O(N)

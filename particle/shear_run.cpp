@@ -139,13 +139,15 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
     step = c.step;
     series = std::move(c.series);
     resumed = true;
+  } else if (options.initialState != nullptr) {
+    initial = *options.initialState;
   } else {
     initial = relaxedState(system, integrator);
   }
   Simulation sim(system, integrator, options.stages[stageIndex].rate, std::move(initial), strain,
                  step);
   if (!resumed) {
-    sim.setAffineVelocities();
+    if (options.initialState == nullptr) sim.setAffineVelocities();
     sim.computeForces(false);
   }
   result.resumed = resumed;

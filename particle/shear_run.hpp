@@ -35,6 +35,8 @@ struct ShearRunOptions {
   std::string scene;  // resolved scene text, stored in outputs and checked on resume
   bool progress = true;
   SampleHook hook;
+  // Start from this state (velocities kept) instead of the relaxed random start.
+  const ParticleState* initialState = nullptr;
   // Test hook: stop (as if killed) after this many steps of this process; 0 = never.
   long long stopAfterSteps = 0;
 };

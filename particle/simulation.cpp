@@ -84,7 +84,8 @@ void Simulation::driftAndRemap() {
   const double offset = box_.wrappedOffset();
   const double jump = rate_ * length;
   auto& s = state_;
-#pragma omp parallel for schedule(static)
+  bool escaped = false;
+#pragma omp parallel for schedule(static) reduction(|| : escaped)
   for (std::size_t i = 0; i < n; ++i) {
     s.vx[i] += half * s.fx[i];
     s.vy[i] += half * s.fy[i];
@@ -104,11 +105,26 @@ void Simulation::driftAndRemap() {
       s.vx[i] += jump;
       s.unwrapY[i] -= length;
     }
+    // A particle that moved more than a box length in one step (or became NaN) is a blow-up;
+    // flag it and stop after the loop.
+    if (!(y >= 0.0 && y < length)) {
+      escaped = true;
+      y = 0.0;
+    }
     x -= length * std::floor(x / length);
     if (x >= length) x -= length;  // floor of a value just below L rounds to L
     s.unwrapX[i] += x0 - x;
     s.x[i] = x;
     s.y[i] = y;
+  }
+  if (escaped) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
+          std::abs(s.vy[i]) * dt >= length) {
+        throw BlowUp(step_ + 1, s.id[i], "a particle moved more than a box length in one step");
+      }
+    }
+    throw BlowUp(step_ + 1, -1, "a particle left the cell");
   }
 }
 

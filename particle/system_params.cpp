@@ -19,10 +19,16 @@ double boxLength(const SystemParams& p) {
 }
 
 double timeStepLimit(const SystemParams& p) {
+  // Stiffest contact: two small disks, k = 2, reduced mass 1/2, so omega = 2 per contact; a disk
+  // held by z = 4 contacts oscillates at 2 sqrt(z) = 4 and is damped at rate z b / m_red.
+  // Velocity Verlet needs dt omega < 2 and dt rate < 2; half of the first, all of the second
+  // (a guard against certain instability, not an accuracy criterion: see docs/benchmarks.md).
+  constexpr double kContacts = 4.0;
   constexpr double kReducedMass = 0.5;
-  constexpr double kOmega = 2.0;  // sqrt(2 / 0.5)
-  const double dampingLimit = p.damping > 0 ? 2.0 * kReducedMass / p.damping : INFINITY;
-  return 0.5 * std::min(2.0 / kOmega, dampingLimit);
+  const double omega = 2.0 * std::sqrt(kContacts);
+  const double dampingLimit =
+      p.damping > 0 ? 2.0 * kReducedMass / (kContacts * p.damping) : INFINITY;
+  return std::min(0.5 * 2.0 / omega, dampingLimit);
 }
 
 void validate(const SystemParams& p, const IntegratorParams& ip) {

@@ -24,8 +24,7 @@ struct IntegratorParams {
 long long smallCount(const SystemParams& p);
 double boxLength(const SystemParams& p);
 
-// Largest stable velocity-Verlet step for the stiffest contact (two small disks, reduced mass
-// 1/2, stiffness k = 2): half of min(2 / omega, 2 m_red / b) with omega = sqrt(k / m_red) = 2.
+// Largest allowed velocity-Verlet step: min(1/4, 1/(4 b)) (see system_params.cpp).
 double timeStepLimit(const SystemParams& p);
 
 // Throws std::invalid_argument naming the scene key for inconsistent parameters

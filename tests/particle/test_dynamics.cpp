@@ -128,3 +128,46 @@ TEST(Dynamics, DampingOnlyRemovesEnergy) {
     previous = e;
   }
 }
+
+#include <filesystem>
+
+#include "particle/h5md_writer.hpp"
+#include "particle/shear_run.hpp"
+
+TEST(Dynamics, ABlowUpStopsWithTheStepAndTheParticleAndKeepsTheSeries) {
+  SystemParams p;
+  p.n = 2;
+  p.phi = 0.05;
+  p.damping = 0.0;
+  IntegratorParams ip;
+  ip.dt = 0.1;
+  const double length = boxLength(p);
+  ParticleState s;
+  s.resize(2);
+  s.x = {0.5 * length - 3.0, 0.5 * length + 3.0};
+  s.y = {0.5 * length, 0.5 * length};
+  s.vx = {3.0, -3.0};  // head-on, far faster than the contact can stop: KE 9 vs V(0) = 1
+  s.diameter = {1.0, 1.4};
+  s.species = {0, 1};
+  s.id = {0, 1};
+  ShearRunOptions o;
+  o.stages = {{1e-3, 0.0, 1.0}};
+  o.sampleEvery = 1;
+  o.progress = false;
+  o.initialState = &s;
+  const auto path = (std::filesystem::temp_directory_path() / "rheoband_blowup.h5").string();
+  std::filesystem::remove(path);
+  o.h5mdPath = path;
+  try {
+    runShear(p, ip, o);
+    FAIL() << "no blow-up";
+  } catch (const BlowUp& e) {
+    // contact after (6 - 1.2) / 0.6 = 8 steps, then r / d_ij < 0.1 within about 2 more
+    EXPECT_GE(e.step, 8);
+    EXPECT_LE(e.step, 11);
+    EXPECT_TRUE(e.particleId == 0 || e.particleId == 1);
+    const auto stress = readH5mdObservable(path, "stress_xy");
+    EXPECT_EQ(static_cast<long long>(stress.size()), e.step - 1);  // every step before it
+  }
+  std::filesystem::remove(path);
+}
