@@ -41,6 +41,7 @@ struct AnalyzeOptions {
   std::size_t every = 1;
   std::string method = "fft";
   std::string gsd;
+  double streamZero = std::numeric_limits<double>::quiet_NaN();
 };
 
 // JSON numbers; NaN (an empty bin, a missing error) becomes null.
@@ -90,6 +91,9 @@ int run(const AnalyzeOptions& o) {
   p::FlowProfiles profiles(po);
   p::NonAffineOptions nao;
   nao.rate = po.rate;
+  // Where the streaming velocity vanishes: LAMMPS at ylo (0 after the reader's shift), rheoband
+  // and its GSD files at L/2.
+  nao.streamingZeroY = std::isfinite(o.streamZero) ? o.streamZero : (isGsd ? 0.5 * length : 0.0);
   p::NonAffineDynamics dynamics(nao);
   const bool canUnwrap = frames.size() >= 3 && frames.front().unwrapped && haveRate;
   std::unique_ptr<p::GsdWriter> gsd;
@@ -164,6 +168,7 @@ int run(const AnalyzeOptions& o) {
   if (canUnwrap) {
     const auto d = dynamics.result();
     Json jd;
+    jd["streaming_zero_y"] = nao.streamingZeroY;
     jd["lag"] = array(d.lag);
     jd["msd_x"] = array(d.msdX);
     jd["msd_y"] = array(d.msdY);
@@ -203,6 +208,9 @@ void registerAnalyze(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"fft", "direct"}));
   cmd->add_option("--gsd", o->gsd, "also write the frames as a GSD file for viewers");
+  cmd->add_option("--stream-zero", o->streamZero,
+                  "y (from the cell bottom) where the streaming velocity vanishes; default 0 for "
+                  "LAMMPS dumps (vx = rate (y - ylo)), L/2 for GSD (rheoband's convention)");
   cmd->callback([o] {
     const int status = run(*o);
     if (status != 0) throw CLI::RuntimeError(status);

@@ -69,7 +69,9 @@ NonAffineDynamics::NonAffineDynamics(NonAffineOptions options) : options_(option
 
 void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox& box,
                                double time) {
-  const double half = 0.5 * box.length();
+  // y at which the streaming velocity vanishes
+  const double streamZero =
+      std::isnan(options_.streamingZeroY) ? 0.5 * box.length() : options_.streamingZeroY;
   const std::size_t n = state.size();
   const bool first = lag_.empty();
   if (first) {
@@ -111,7 +113,7 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
       y0_[id] = Y;
       groupCount_[id % groups] += 1.0;
     } else {
-      affine_[id] += options_.rate * dt * (0.5 * (yPrev_[id] + Y) - half);
+      affine_[id] += options_.rate * dt * (0.5 * (yPrev_[id] + Y) - streamZero);
     }
     yPrev_[id] = Y;
     const double dx = X - x0_[id] - affine_[id];
@@ -120,7 +122,7 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
     sy += dy * dy;
     gx[id % groups] += dx * dx;
     gy[id % groups] += dy * dy;
-    const double ux = state.vx[j] - options_.rate * (state.y[j] - half);
+    const double ux = state.vx[j] - options_.rate * (state.y[j] - streamZero);
     vx2 += ux * ux;
     vy2 += state.vy[j] * state.vy[j];
   }

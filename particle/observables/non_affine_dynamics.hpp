@@ -3,13 +3,16 @@
 //   r_naff(t) = r(t) - x_hat * integral_0^t rate * (y(t') - L/2) dt'
 // from the unwrapped trajectory (x + unwrapX, y + unwrapY), with the affine integral taken by the
 // trapezoidal rule between samples (exact for a y that is linear between samples). The L/2 is the
-// engine's streaming profile v_x = rate * (y - L/2); a constant only shifts x by rate*const*t.
+// engine's streaming profile v_x = rate * (y - L/2); other programs put the zero of the
+// streaming velocity elsewhere (LAMMPS: at ylo, i.e. y = 0 once the cell is moved to the
+// origin), which `streamingZeroY` sets: a wrong zero adds a spurious drift rate * offset * t.
 // The MSD is resolved in x and y from the first sample (one time origin); the mean-squared
 // non-affine velocity uses (vx - rate (y - L/2), vy) at each sample; D_y (and D_x) come from the
 // slope of the long-time MSD, MSD = 2 D t, with an uncertainty from the spread of the slopes of
 // independent particle groups.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "particle/box.hpp"
@@ -21,6 +24,7 @@ struct NonAffineOptions {
   double rate = 0.0;       // imposed shear rate (setRate changes it during ramps)
   double fitFrom = 0.5;    // D from the MSD points with lag >= fitFrom * (largest lag)
   int groups = 10;         // particle groups (by id) for the slope uncertainty
+  double streamingZeroY = std::numeric_limits<double>::quiet_NaN();  // NaN: L/2 (the engine)
 };
 
 struct MeanWithError {
@@ -31,7 +35,7 @@ struct MeanWithError {
 struct NonAffineResult {
   std::vector<double> lag;          // time since the first sample
   std::vector<double> msdX, msdY;   // <dx_naff^2>, <dy_naff^2>
-  MeanWithError meanSquareVx, meanSquareVy;  // <(vx - rate (y - L/2))^2>, <vy^2>
+  MeanWithError meanSquareVx, meanSquareVy;  // <(vx - rate (y - y0))^2>, <vy^2>, y0 = L/2 or streamingZeroY
   MeanWithError diffusionX, diffusionY;      // slope / 2 of the long-time MSD
   std::size_t fitPoints = 0;
   std::size_t samples = 0;

@@ -7,8 +7,14 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "particle/observables/lammps_dump_reader.hpp"
 #include "particle/observables/non_affine_dynamics.hpp"
 
 namespace rheoband::particle {
@@ -156,6 +162,73 @@ TEST(NonAffineDynamics, RejectsTimeGoingBackAndChangedParticleSets) {
   ParticleState t = s;
   t.id[2] = 7;
   EXPECT_THROW(dyn.sample(t, box, 2.0), std::invalid_argument);
+}
+
+// The same ballistic motion, written as LAMMPS writes a sheared run: tilt xy = rate t L flipped
+// back into [-L/2, L/2] (image flags ix adjusted), streaming vx = rate (y - ylo), image flags
+// ix iy, ylo != 0. Read by the dump reader, with the streaming zero at ylo.
+TEST(NonAffineDynamics, BallisticMotionFromALammpsStyleDumpWithFlipsAndImageFlags) {
+  const std::size_t n = 100;
+  const double length = 16.0, rate = 0.02, dt = 2.0, lo = -3.0;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-0.5, 0.5), pos(0.0, length);
+  std::vector<double> x0(n), y0(n), ux(n), uy(n);
+  double ux2 = 0.0, uy2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x0[i] = pos(rng);
+    y0[i] = pos(rng);
+    ux[i] = u(rng);
+    uy[i] = u(rng);
+    ux2 += ux[i] * ux[i] / static_cast<double>(n);
+    uy2 += uy[i] * uy[i] / static_cast<double>(n);
+  }
+  const std::string path = (std::filesystem::temp_directory_path() / "rheoband_obs_lammps_ballistic.dump").string();
+  int flips = 0;
+  {
+    std::ofstream out(path);
+    for (int step = 0; step <= 30; ++step) {
+      const double t = step * dt;
+      double xy = rate * t * length;
+      const double m = std::floor(xy / length + 0.5);  // LAMMPS flips the tilt past +-L/2
+      xy -= m * length;
+      flips = static_cast<int>(m);
+      out << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << n
+          << "\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"
+          << fmt::format("{:.17g} {:.17g} {:.17g}\n", lo + std::min(0.0, xy), lo + length + std::max(0.0, xy), xy)
+          << fmt::format("{:.17g} {:.17g} 0\n-0.5 0.5 0\n", lo, lo + length)
+          << "ITEM: ATOMS id type x y vx vy ix iy radius\n";
+      for (std::size_t i = 0; i < n; ++i) {
+        // unwrapped, relative to the cell corner; LAMMPS streams with rate * (y - ylo)
+        const double Y = y0[i] + uy[i] * t;
+        const double X = x0[i] + ux[i] * t + rate * (y0[i] * t + 0.5 * uy[i] * t * t);
+        const double iy = std::floor(Y / length);
+        const double y = Y - iy * length;
+        const double ix = std::floor((X - iy * xy - xy * y / length) / length);
+        const double x = X - iy * xy - ix * length;  // unwrapped x = x + ix Lx + iy xy
+        out << fmt::format("{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {} {} 0.5\n", i + 1, x + lo, y + lo,
+                           ux[i] + rate * y, uy[i], ix, iy);
+      }
+    }
+  }
+  const auto frames = readLammpsDump(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(frames.size(), 31u);
+  ASSERT_GE(flips, 1);  // the run crossed at least one flip of the tilt
+  NonAffineOptions o;
+  o.rate = rate;
+  o.streamingZeroY = 0.0;
+  NonAffineDynamics dyn(o);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    EXPECT_TRUE(frames[f].unwrapped);
+    dyn.sample(frames[f].state, frames[f].box, static_cast<double>(f) * dt);
+  }
+  const auto r = dyn.result();
+  for (std::size_t k = 0; k < r.lag.size(); ++k) {
+    const double t2 = r.lag[k] * r.lag[k];
+    EXPECT_NEAR(r.msdX[k], ux2 * t2, 1e-8 * (1.0 + ux2 * t2));
+    EXPECT_NEAR(r.msdY[k], uy2 * t2, 1e-8 * (1.0 + uy2 * t2));
+  }
+  EXPECT_NEAR(r.meanSquareVx.mean, ux2, 1e-10);
 }
 
 }  // namespace
