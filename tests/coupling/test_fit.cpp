@@ -3,6 +3,7 @@
 // the unstable window against analytic roots of sigma' = 0, and bad input.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,17 @@ std::vector<Case> cases() {
 
 VectorXd vec(const std::vector<double>& v) {
   return Eigen::Map<const VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+// chi2 of a parameter set with the weights the fit uses.
+double chi2At(const rc::FlowModel& m, const std::vector<rc::FlowPoint>& pts, const VectorXd& t) {
+  const VectorXd s = rc::flooredSem(pts, rc::FitOptions{}.semFloorRelative);
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double r = (pts[i].stress - m.stress(pts[i].rate, t)) / s(static_cast<Eigen::Index>(i));
+    chi2 += r * r;
+  }
+  return chi2;
 }
 
 rc::FitOptions noWindowOptions() {
@@ -232,6 +244,8 @@ TEST(Fit, RecoversParametersFromNoisyData) {
     const auto pts = synthetic(m, vec(c.theta), rates, 0.02, &noise);
     const auto fit = rc::fitModel(m, pts, noWindowOptions(), false);
     EXPECT_EQ(fit.dof, 13 - m.parameterCount());
+    // The multi-start found at least the optimum the true parameters lie near.
+    EXPECT_LE(fit.chi2, chi2At(m, pts, vec(c.theta)) * (1.0 + 1e-12)) << c.model;
     EXPECT_NEAR(fit.reducedChi2, fit.chi2 / fit.dof, 1e-15 * fit.chi2);
     EXPECT_NEAR(fit.aic, fit.chi2 + 2.0 * m.parameterCount(), 1e-12);
     for (std::size_t j = 0; j < c.theta.size(); ++j) {
@@ -264,9 +278,11 @@ TEST(Fit, ConfidenceIntervalsHaveNominalCoverage) {
     const auto& m = rc::flowModel(c.model);
     const auto k = c.theta.size();
     std::vector<std::array<int, 2>> inside(k, {0, 0});
+    int worseThanTruth = 0;  // fits that missed the global optimum
     for (int d = 0; d < kDraws; ++d) {
       const auto pts = synthetic(m, vec(c.theta), rates, 0.02, &noise);
       const auto fit = rc::fitModel(m, pts, noWindowOptions(), false);
+      if (fit.chi2 > chi2At(m, pts, vec(c.theta)) * (1.0 + 1e-12)) ++worseThanTruth;
       for (std::size_t j = 0; j < k; ++j) {
         const auto jj = static_cast<Eigen::Index>(j);
         const double pull =
@@ -275,6 +291,7 @@ TEST(Fit, ConfidenceIntervalsHaveNominalCoverage) {
           if (pull <= levels[l][0]) ++inside[j][static_cast<std::size_t>(l)];
       }
     }
+    EXPECT_EQ(worseThanTruth, 0) << c.model;
     for (std::size_t j = 0; j < k; ++j) {
       for (int l = 0; l < 2; ++l) {
         const auto [lo, hi] = binomialAcceptance(kDraws, levels[l][1], alpha);
