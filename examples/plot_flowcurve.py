@@ -4,6 +4,12 @@ window of the best non-monotonic fit, and the normalised residuals of each fit b
 
     /usr/bin/python3 examples/plot_flowcurve.py FLOWCURVE_DIR FIT_DIR [--out flow_curve.png]
 
+    /usr/bin/python3 examples/plot_flowcurve.py --make-synthetic DIR [--seed 1] [--noise 0.02]
+
+writes DIR/summary.json, a synthetic flow curve sigma_a/(1+(g tau_a)^m) + eta g + B g^2
+(sigma_a = 3e-3, tau_a = 1e3, m = 3, eta = 0.05, B = 1; 13 rates from 1e-4 to 1e-1) with
+Gaussian noise of relative size `noise`, to try the fit and this script without an MD run.
+
 FLOWCURVE_DIR holds the summary.json of `rheoband flowcurve`, FIT_DIR the one of `rheoband fit`
 (either argument may also name the summary.json itself). The curves are the ones sampled in the
 fit summary (`models[].curve`), so this script does not re-implement the forms.
@@ -36,17 +42,46 @@ def finite(x):
     return x is not None and math.isfinite(x)
 
 
+SYNTHETIC = {"sigma_a": 3e-3, "tau_a": 1e3, "m": 3.0, "eta": 5e-2, "B": 1.0}
+
+
+def make_synthetic(directory, seed, noise):
+    import numpy as np
+
+    p = SYNTHETIC
+    rng = np.random.default_rng(seed)
+    g = np.logspace(-4, -1, 13)
+    s = p["sigma_a"] / (1 + (g * p["tau_a"]) ** p["m"]) + p["eta"] * g + p["B"] * g ** 2
+    sem = noise * s
+    mean = s + sem * rng.standard_normal(g.size)
+    points = [{"rate": float(r), "stress_xy": {"mean": float(x), "sem": float(e)}}
+              for r, x, e in zip(g, mean, sem)]
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, "summary.json"), "w") as f:
+        json.dump({"points": points, "synthetic": {"parameters": p, "noise": noise,
+                                                   "seed": seed}}, f, indent=1)
+    print(os.path.join(directory, "summary.json"))
+
+
 def main():
+    if "--make-synthetic" in sys.argv:
+        ap = argparse.ArgumentParser()
+        ap.add_argument("--make-synthetic", required=True, metavar="DIR")
+        ap.add_argument("--seed", type=int, default=1)
+        ap.add_argument("--noise", type=float, default=0.02)
+        a = ap.parse_args()
+        make_synthetic(a.make_synthetic, a.seed, a.noise)
+        return
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("flowcurve", help="flow-curve directory or its summary.json")
     ap.add_argument("fit", help="fit directory or its summary.json")
-    ap.add_argument("--out", help="PNG to write (default: FIT_DIR/flow_curve.png)")
+    ap.add_argument("--out", help="PNG to write (default: FIT_DIR/fit.png)")
     ap.add_argument("--models", help="comma-separated models to draw (default: all)")
     args = ap.parse_args()
 
     fc, fc_path = load_summary(args.flowcurve)
     fit, fit_path = load_summary(args.fit)
-    out = args.out or os.path.join(os.path.dirname(os.path.abspath(fit_path)), "flow_curve.png")
+    out = args.out or os.path.join(os.path.dirname(os.path.abspath(fit_path)), "fit.png")
 
     pts = [p for p in fc.get("points", [])
            if finite(p.get("rate")) and finite(p.get("stress_xy", {}).get("mean"))]
