@@ -152,7 +152,29 @@ TanhPairFit fitTanhPair(const std::vector<double>& y, const std::vector<double>&
   fit.chi2 = current;
   const double reduced = fit.dof > 0 ? current / fit.dof : kNan;
   const double scale = weighted ? std::max(1.0, reduced) : reduced;
-  const Matrix5 cov = jtj.inverse() * scale;
+  // A degenerate fit leaves some parameter undetermined: its error is then unknown (NaN), never
+  // a misleading zero. An interface narrower than a bin leaves w undetermined (the other four
+  // errors then come from the fit with w held); a step sharper than a bin also leaves the edges
+  // free inside their bins, so their error is the resolution, bin / sqrt(12), and only the two
+  // levels are fitted quantities.
+  const Eigen::FullPivLU<Matrix5> lu(jtj);
+  Matrix5 cov = Matrix5::Constant(kNan);
+  bool resolutionLimited = false;
+  if (lu.isInvertible()) {
+    cov = lu.inverse() * scale;
+  } else {
+    const Eigen::Matrix4d sub = jtj.topLeftCorner<4, 4>();
+    const Eigen::FullPivLU<Eigen::Matrix4d> lu4(sub);
+    if (lu4.isInvertible()) {
+      cov.topLeftCorner<4, 4>() = lu4.inverse() * scale;
+    } else {
+      const Eigen::Matrix2d levels = jtj.topLeftCorner<2, 2>();
+      const double det = levels.determinant();
+      if (std::abs(det) > 1e-12 * std::abs(levels(0, 0) * levels(1, 1)))
+        cov.topLeftCorner<2, 2>() = levels.inverse() * scale;
+      resolutionLimited = true;
+    }
+  }
   // Orient so that the band at c is the fast one; a "band" of the slow phase is the complement.
   if (p[1] < p[0]) {
     std::swap(p[0], p[1]);
@@ -164,12 +186,13 @@ TanhPairFit fitTanhPair(const std::vector<double>& y, const std::vector<double>&
   fit.centre = p[2];
   fit.halfWidth = p[3];
   fit.interfaceWidth = p[4];
-  auto se = [&](int k) { return std::sqrt(std::max(0.0, cov(k, k))); };
+  auto se = [&](int k) { return cov(k, k) >= 0.0 ? std::sqrt(cov(k, k)) : kNan; };
   fit.gLowSem = se(0);
   fit.gHighSem = se(1);
   fit.centreSem = se(2);
   fit.halfWidthSem = se(3);
   fit.interfaceWidthSem = se(4);
+  if (resolutionLimited) fit.centreSem = fit.halfWidthSem = dy / std::sqrt(12.0);
   fit.fluidFraction = 2.0 * p[3] / length;
   fit.fluidFractionSem = 2.0 * fit.halfWidthSem / length;
   fit.solidFraction = 1.0 - fit.fluidFraction;
@@ -178,7 +201,8 @@ TanhPairFit fitTanhPair(const std::vector<double>& y, const std::vector<double>&
   for (double v : gg) meanG += v;
   meanG /= static_cast<double>(m);
   const double contrast = fit.gHigh - fit.gLow;
-  const double contrastSem = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1) - 2.0 * cov(0, 1)));
+  const double contrastVar = cov(0, 0) + cov(1, 1) - 2.0 * cov(0, 1);
+  const double contrastSem = contrastVar >= 0.0 ? std::sqrt(contrastVar) : kNan;
   fit.banded = fit.converged && std::isfinite(contrastSem) &&
                contrast > options.minContrast * std::abs(meanG) && contrast > 3.0 * contrastSem &&
                fit.fluidFraction >= options.minFraction &&
