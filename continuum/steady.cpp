@@ -1,8 +1,10 @@
 #include "continuum/steady.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -35,6 +37,9 @@ struct HalfPeriod {
   double rate = 0.0;
   std::vector<double> gExt;  // g_{-2} .. g_{M+1}
   std::vector<double> s;
+  // Grid metric at the cells (mapped grid y = Y(xi), uniform in xi): J = dy/dxi, and the
+  // factors of StressStencil: a = 1/J^2, b = -Y''/J^3, e = 1/J. Uniform grid: 1, 1, 0, 1.
+  std::vector<double> jac, ma, mb, me;
   long jacobians = 0;
 
   int reflect(int c) const { return c < 0 ? -c - 1 : (c >= m ? 2 * m - 1 - c : c); }
@@ -42,7 +47,7 @@ struct HalfPeriod {
     for (int k = 0; k < m; ++k) {
       const double uk = k == 0 ? 0.0 : x[k - 1];
       const double uk1 = k == m - 1 ? 0.0 : x[k];
-      gExt[k + 2] = rate + (uk1 - uk) / h;
+      gExt[k + 2] = rate + (uk1 - uk) / (h * jac[k]);
     }
     gExt[1] = gExt[2];
     gExt[0] = gExt[3];
@@ -50,7 +55,7 @@ struct HalfPeriod {
     gExt[m + 3] = gExt[m];
   }
   void fillStresses() {
-    for (int k = 0; k < m; ++k) s[k] = stencil->stress(&gExt[k]);
+    for (int k = 0; k < m; ++k) s[k] = stencil->stress(&gExt[k], ma[k], mb[k], me[k]);
   }
 };
 
@@ -77,10 +82,10 @@ int jacobianFn(N_Vector xv, N_Vector /*fv*/, SUNMatrix jac, void* data, N_Vector
     for (int side = 0; side < 2; ++side) {
       const int k = j + 1 - side;
       const double sign = side == 0 ? 1.0 : -1.0;
-      const auto d = hp.stencil->jacobian(&hp.gExt[k]);
+      const auto d = hp.stencil->jacobian(&hp.gExt[k], hp.ma[k], hp.mb[k], hp.me[k]);
       for (int o = -2; o <= 2; ++o) {
         const int c = hp.reflect(k + o);
-        const double coef = sign * d[o + 2] / hp.h;
+        const double coef = sign * d[o + 2] / (hp.h * hp.jac[c]);
         // g_c = rate + (u_{c+1} - u_c)/h; x index of u_i is i - 1.
         if (c + 1 <= n) SM_ELEMENT_B(jac, j, c) += coef;
         if (c >= 1) SM_ELEMENT_B(jac, j, c - 1) -= coef;
@@ -112,6 +117,91 @@ double widthGuess(const SteadyProblem& p, const Binodal& b) {
   return 2.0 * std::min(xi(b.rateLow), xi(b.rateHigh));
 }
 
+// Band analysis on the (possibly mapped) half-period grid of a result.
+HalfProfile analyzeHalfPeriodMapped(const SteadyResult& res) {
+  const auto& g = res.halfRates;
+  const double h = res.halfSpacing;
+  HalfProfile a = analyzeHalfPeriod(g, h);  // in xi
+  const auto& jac = res.halfJacobian;
+  if (std::all_of(jac.begin(), jac.end(), [](double j) { return j == 1.0; })) return a;
+  const int m = static_cast<int>(g.size());
+  if (!(a.amplitude > 0.0)) return a;
+  // Interface: y(xi) by cubic interpolation of the cell positions in xi.
+  {
+    const double t = a.interface / h - 0.5;
+    const int k = std::clamp(static_cast<int>(std::floor(t)), 1, m - 3);
+    const double u = t - k;
+    const double* v = &res.halfY[k - 1];
+    const double um1 = u + 1.0, u1 = u - 1.0, u2 = u - 2.0;
+    a.interface = -v[0] * u * u1 * u2 / 6.0 + v[1] * um1 * u1 * u2 / 2.0 -
+                  v[2] * um1 * u * u2 / 2.0 + v[3] * um1 * u * u1 / 6.0;
+  }
+  double integral = 0.0, slope = 0.0;
+  auto at = [&](int k) { return g[k < 0 ? -k - 1 : (k >= m ? 2 * m - 1 - k : k)]; };
+  for (int k = 0; k < m; ++k) {
+    const double x = (2.0 * g[k] - a.rateHigh - a.rateLow) / a.amplitude;
+    integral += h * jac[k] * (1.0 - x * x);
+    const double d1 = (8.0 * (at(k + 1) - at(k - 1)) - (at(k + 2) - at(k - 2))) / (12.0 * h);
+    slope = std::max(slope, std::abs(d1) / jac[k]);
+  }
+  a.width = 0.5 * integral;
+  a.slopeWidth = a.amplitude / (2.0 * slope);
+  return a;
+}
+
+// Grid density rho(y) = dxi/dy = 1 + B sum sech^2((y - y_i)/l) with the interface y0 and its
+// mirror images about both walls (so rho is even about each wall, as the reflection needs).
+struct Mapping {
+  double height, y0, ell, strength;
+  std::array<double, 3> images() const { return {y0, -y0, 2.0 * height - y0}; }
+  // Terms further than 40 l from an image are below 1e-34 of the peak: skipped.
+  static bool far(double z) { return std::abs(z) > 40.0; }
+  double rho(double y) const {
+    double r = 1.0;
+    for (double yi : images()) {
+      const double z = (y - yi) / ell;
+      if (far(z)) continue;
+      const double c = 1.0 / std::cosh(z);
+      r += strength * c * c;
+    }
+    return r;
+  }
+  double rhoPrime(double y) const {
+    double r = 0.0;
+    for (double yi : images()) {
+      const double z = (y - yi) / ell;
+      if (far(z)) continue;
+      const double t = std::tanh(z);
+      r -= 2.0 * strength * (1.0 - t * t) * t / ell;
+    }
+    return r;
+  }
+  double xi(double y) const {
+    double x = y;
+    for (double yi : images()) {
+      const double z = (y - yi) / ell, z0 = yi / ell;
+      x += strength * ell *
+           ((far(z) ? (z > 0 ? 1.0 : -1.0) : std::tanh(z)) + (far(z0) ? (z0 > 0 ? 1.0 : -1.0) : std::tanh(z0)));
+    }
+    return x;
+  }
+  // y with xi(y) = target, by safeguarded Newton from `start` (the previous cell when marching).
+  double inverse(double target, double start) const {
+    double lo = 0.0, hi = height;
+    double y = std::clamp(start, 0.0, height);
+    for (int it = 0; it < 200; ++it) {
+      const double f = xi(y) - target;
+      if (f == 0.0) return y;
+      if (f > 0.0) hi = y; else lo = y;
+      double next = y - f / rho(y);
+      if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
+      if (std::abs(next - y) < 1e-14 * height) return next;
+      y = next;
+    }
+    return y;
+  }
+};
+
 }  // namespace
 
 void validateProblem(const SteadyProblem& p) {
@@ -138,7 +228,7 @@ void validateProblem(const SteadyProblem& p) {
 }
 
 SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
-                         const std::vector<double>* initialHalfRates) {
+                         const SteadyResult* previous) {
   const auto start = std::chrono::steady_clock::now();
   validateProblem(p);
   if (opt.bandPairs < 1) {
@@ -179,14 +269,29 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   }
   const double halfPeriod = p.height / (2.0 * opt.bandPairs);
   const double w0 = widthGuess(p, *binodal);
+  const double gl = binodal->rateLow, gh = binodal->rateHigh;
+  // The interface of the guess: lever rule, or the previous state's moved by it.
+  const double leverY0 = (p.rate - gl) / (gh - gl) * halfPeriod;
+  double y0 = leverY0;
+  double shift = 0.0;
+  if (previous && previous->banded && previous->halfY.size() >= 4) {
+    const HalfProfile a = analyzeHalfPeriodMapped(*previous);
+    shift = (p.rate - previous->rate) / (previous->rateHigh - previous->rateLow) * halfPeriod;
+    y0 = std::clamp(a.interface + (a.fastLeft ? shift : -shift), 0.0, halfPeriod);
+  } else {
+    previous = nullptr;
+  }
+  const bool mapped = opt.clustering > 0.0;
+  const Mapping map{halfPeriod, y0, opt.clusterWidth * w0, opt.clustering};
+  const double xiTotal = mapped ? map.xi(halfPeriod) : halfPeriod;
+  const double finest = mapped ? 1.0 / (1.0 + opt.clustering) : 1.0;  // min dy/dxi, about
   int m = opt.cells > 0 ? opt.cells / (2 * opt.bandPairs)
-                        : static_cast<int>(std::ceil(halfPeriod / w0 * opt.cellsPerWidth));
+                        : static_cast<int>(std::ceil(xiTotal * finest / w0 * opt.cellsPerWidth));
   if (m < 8) {
     throw std::invalid_argument("continuum.cells = " + std::to_string(opt.cells) +
                                 " is too few: need at least 16 per band pair");
   }
-  if (initialHalfRates && static_cast<int>(initialHalfRates->size()) != m) initialHalfRates = nullptr;
-  const double h = halfPeriod / m;
+  const double h = xiTotal / m;  // spacing in xi (= y when uniform)
 
   SteadyResult r;
   r.rate = p.rate;
@@ -202,21 +307,57 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   hp.rate = p.rate;
   hp.gExt.assign(m + 4, p.rate);
   hp.s.assign(m, 0.0);
-
-  // Initial guess: lever rule and tanh, fast band at the left wall.
-  std::vector<double> g0(m);
-  if (initialHalfRates) {
-    g0 = *initialHalfRates;
-  } else {
-    const double gl = binodal->rateLow, gh = binodal->rateHigh;
-    const double y0 = (p.rate - gl) / (gh - gl) * halfPeriod;
-    for (int k = 0; k < m; ++k) {
-      const double y = (k + 0.5) * h;
-      g0[k] = 0.5 * (gl + gh) + 0.5 * (gh - gl) * std::tanh((y0 - y) / w0);
+  hp.jac.assign(m, 1.0);
+  hp.ma.assign(m, 1.0);
+  hp.mb.assign(m, 0.0);
+  hp.me.assign(m, 1.0);
+  r.halfY.resize(m);
+  double hMin = h;
+  double yPrev = 0.0, rhoPrev = mapped ? map.rho(0.0) : 1.0;
+  for (int k = 0; k < m; ++k) {
+    if (mapped) {
+      const double y = map.inverse((k + 0.5) * h, yPrev + (k == 0 ? 0.5 : 1.0) * h / rhoPrev);
+      const double rho = map.rho(y);
+      yPrev = y;
+      rhoPrev = rho;
+      r.halfY[k] = y;
+      hp.jac[k] = 1.0 / rho;
+      hp.ma[k] = rho * rho;
+      hp.mb[k] = map.rhoPrime(y);
+      hp.me[k] = rho;
+      hMin = std::min(hMin, h / rho);
+    } else {
+      r.halfY[k] = (k + 0.5) * h;
     }
   }
-  double mean = 0.0;
-  for (double v : g0) mean += v / m;
+  r.halfJacobian = hp.jac;
+  r.halfSpacing = h;
+
+  // Initial guess: tanh at the lever rule, fast band at the left wall; or the previous state
+  // moved by the lever rule and interpolated onto this grid.
+  std::vector<double> g0(m);
+  if (previous) {
+    const auto& py = previous->halfY;
+    const auto& pg = previous->halfRates;
+    const double s0 = previous->halfRates.front() >= previous->halfRates.back() ? shift : -shift;
+    for (int k = 0; k < m; ++k) {
+      const double y = std::clamp(r.halfY[k] - s0, py.front(), py.back());
+      const auto it = std::upper_bound(py.begin(), py.end(), y);
+      const std::size_t i1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - py.begin(), 1), py.size() - 1);
+      const double t = (y - py[i1 - 1]) / (py[i1] - py[i1 - 1]);
+      g0[k] = (1.0 - t) * pg[i1 - 1] + t * pg[i1];
+    }
+  } else {
+    for (int k = 0; k < m; ++k) {
+      g0[k] = 0.5 * (gl + gh) + 0.5 * (gh - gl) * std::tanh((leverY0 - r.halfY[k]) / w0);
+    }
+  }
+  double mean = 0.0, weight = 0.0;
+  for (int k = 0; k < m; ++k) {
+    mean += g0[k] * hp.jac[k];
+    weight += hp.jac[k];
+  }
+  mean /= weight;
   detail::Context ctx;
   const sunindextype n = m - 1;
   detail::Vector x(N_VNew_Serial(n, ctx));
@@ -226,7 +367,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     double* xd = N_VGetArrayPointer(x.get());
     double u = 0.0;
     for (int k = 0; k < m - 1; ++k) {
-      u += h * (g0[k] - mean);
+      u += h * hp.jac[k] * (g0[k] - mean);
       xd[k] = u;
     }
   }
@@ -236,7 +377,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
                 p.curve->stress(binodal->spinodalLow) - p.curve->stress(binodal->spinodalHigh),
                 1e-300});
   // Scaled so that a unit scaled step changes the rates by about deltaG.
-  N_VConst(1.0 / (deltaG * h), uScale.get());
+  N_VConst(1.0 / (deltaG * hMin), uScale.get());
   N_VConst(1.0 / stressScale, fScale.get());
   // The cell stress carries kappa/h^2 times the rates: its round-off bounds the attainable
   // residual.
@@ -247,7 +388,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   const double uMax = 0.25 * deltaG * halfPeriod;
   const double gMax = std::max(std::abs(binodal->rateHigh), std::abs(binodal->rateLow));
   const double roundOff = 8.0 * std::numeric_limits<double>::epsilon() *
-                          (stressScale + 6.0 * kappaMax / (h * h) * (gMax + uMax / h)) /
+                          (stressScale + 6.0 * kappaMax / (hMin * hMin) * (gMax + uMax / hMin)) /
                           stressScale;
   // Newton is asked for the requested tolerance; when round-off keeps the residual above it,
   // KINSOL stops on the step length instead (the rates then change by ~16 eps relative), and the
@@ -265,19 +406,23 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   detail::check(KINInit(kin, residualFn, x.get()), "KINInit");
   detail::check(KINSetUserData(kin, &hp), "KINSetUserData");
   detail::check(KINSetLinearSolver(kin, ls.get(), jac.get()), "KINSetLinearSolver");
-  detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
+  if (!std::getenv("RHEOBAND_DQ_JAC")) detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
   detail::check(KINSetErrHandlerFn(kin, silentErrors, nullptr), "KINSetErrHandlerFn");
   detail::check(KINSetFuncNormTol(kin, opt.tolerance), "KINSetFuncNormTol");
   detail::check(KINSetScaledStepTol(kin, stepTol), "KINSetScaledStepTol");
   detail::check(KINSetMaxSetupCalls(kin, opt.maxSetupCalls), "KINSetMaxSetupCalls");
   detail::check(KINSetNumMaxIters(kin, opt.maxIterations), "KINSetNumMaxIters");
   auto setFromRates = [&](const std::vector<double>& g) {
-    double gm = 0.0;
-    for (double v : g) gm += v / m;
+    double gm = 0.0, wsum = 0.0;
+    for (int k = 0; k < m; ++k) {
+      gm += g[k] * hp.jac[k];
+      wsum += hp.jac[k];
+    }
+    gm /= wsum;
     double* xd = N_VGetArrayPointer(x.get());
     double u = 0.0;
     for (int k = 0; k < m - 1; ++k) {
-      u += h * (g[k] - gm);
+      u += h * hp.jac[k] * (g[k] - gm);
       xd[k] = u;
     }
   };
@@ -314,7 +459,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     return f;
   };
   int flag = newton();
-  if (residualNow() > 10.0 * ftol) {
+  if (residualNow() > 10.0 * ftol && !mapped) {
     // Newton from the guess failed (stiff branches, a poor guess): relax the mirrored guess with
     // the constrained Allen-Cahn flow (which preserves the mirror symmetry) and polish again.
     std::vector<double> full(2 * m);
@@ -349,7 +494,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
                 num(r.residual) + " after " + std::to_string(iters) + " iterations";
   }
 
-  const HalfProfile a = analyzeHalfPeriod(r.halfRates, h);
+  const HalfProfile a = analyzeHalfPeriodMapped(r);
   r.rateLow = a.rateLow;
   r.rateHigh = a.rateHigh;
   r.interfaceWidth = a.width;
@@ -362,7 +507,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   r.fractionHigh = a.fastLeft ? a.interface / halfPeriod : 1.0 - a.interface / halfPeriod;
   r.fractionHighLever = (p.rate - a.rateLow) / (a.rateHigh - a.rateLow);
   if (!r.banded) r.fractionHigh = r.fractionHighLever = p.rate >= 0.5 * (binodal->rateLow + binodal->rateHigh) ? 1.0 : 0.0;
-  r.cellsPerWidth = (r.banded ? r.interfaceWidth : w0) / h;
+  r.cellsPerWidth = (r.banded ? r.interfaceWidth : w0) / hMin;
   if (r.cellsPerWidth < 4.0) {
     r.warnings.push_back("the interface is only " + num(r.cellsPerWidth) +
                          " cells wide (w/h < 4): the answer is grid dependent; refine "
@@ -374,7 +519,8 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   r.g.resize(full);
   for (int j = 0; j < full; ++j) {
     const int q = j % (2 * m);
-    r.y[j] = (j + 0.5) * h;
+    const double offset = (j / (2 * m)) * 2.0 * halfPeriod;
+    r.y[j] = offset + (q < m ? halfPeriod - r.halfY[m - 1 - q] : halfPeriod + r.halfY[q - m]);
     r.g[j] = q < m ? r.halfRates[m - 1 - q] : r.halfRates[q - m];
   }
   if (r.banded) {
@@ -386,25 +532,6 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
-
-namespace {
-
-// The previous half-period profile with its interface moved by the lever rule.
-std::vector<double> shiftedGuess(const SteadyResult& prev, double newRate) {
-  const auto& g = prev.halfRates;
-  const int m = static_cast<int>(g.size());
-  const double shift = (newRate - prev.rate) / (prev.rateHigh - prev.rateLow) * m;  // in cells
-  std::vector<double> out(m);
-  for (int k = 0; k < m; ++k) {
-    const double src = std::clamp(k - shift, 0.0, m - 1.0);
-    const int i0 = std::min(static_cast<int>(src), m - 2);
-    const double t = src - i0;
-    out[k] = (1.0 - t) * g[i0] + t * g[i0 + 1];
-  }
-  return out;
-}
-
-}  // namespace
 
 std::vector<SteadyResult> solveSteadySweep(const SteadyProblem& problem,
                                            const std::vector<double>& rates,
@@ -428,8 +555,7 @@ std::vector<SteadyResult> solveSteadySweep(const SteadyProblem& problem,
       p.rate = rates[idx];
       SteadyResult r;
       if (last) {
-        const auto guess = shiftedGuess(*last, p.rate);
-        r = solveSteady(p, options, &guess);
+        r = solveSteady(p, options, &*last);
         if (r.banded) r.message = "banded state reached by continuation in the rate";
       }
       if (!r.banded) r = solveSteady(p, options);
@@ -442,8 +568,7 @@ std::vector<SteadyResult> solveSteadySweep(const SteadyProblem& problem,
         while (std::abs(p.rate - cur.rate) > 0.0 && halvings < 8) {
           SteadyProblem q = p;
           q.rate = std::abs(step) >= std::abs(p.rate - cur.rate) ? p.rate : cur.rate + step;
-          const auto guess = shiftedGuess(cur, q.rate);
-          SteadyResult next = solveSteady(q, options, &guess);
+          SteadyResult next = solveSteady(q, options, &cur);
           if (next.banded) {
             next.newtonIterations += cur.rate == last->rate ? 0 : cur.newtonIterations;
             cur = next;

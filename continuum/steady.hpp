@@ -32,6 +32,11 @@ struct SteadyOptions {
   // Newton iterations per Jacobian: 1 is full Newton; more reuse the band LU (modified Newton,
   // cheaper per iteration; KINSOL refreshes the Jacobian when convergence stalls).
   int maxSetupCalls = 1;
+  // Grid clustering at the interface: 0 is the uniform grid; B > 0 maps y = Y(xi) with density
+  // dxi/dy = 1 + B sech^2((y - y0)/l), l = clusterWidth w (and mirror images), uniform in xi,
+  // fourth order in xi. `cells` then counts xi cells; cellsPerWidth targets the finest spacing.
+  double clustering = 0.0;
+  double clusterWidth = 4.0;
 };
 
 struct SteadyResult {
@@ -65,13 +70,18 @@ struct SteadyResult {
   std::vector<double> y;
   std::vector<double> g;
   std::vector<double> halfRates;
+  std::vector<double> halfY;         // their positions in [0, L/(2n)]
+  std::vector<double> halfJacobian;  // dy/dxi at the cells (1 on the uniform grid)
+  double halfSpacing = 0.0;          // the xi spacing
 };
 
 // Throws std::invalid_argument for L <= 0, kappa <= 0 (anywhere in the rate range of the
 // problem), Gamma outside the curve's valid range, too few cells. A monotonic curve or a rate
 // outside the binodal is a result with banded = false, not an error.
+// `previous`: a banded state of the same problem at another rate, used (interface moved by the
+// lever rule) as the initial guess instead of the tanh.
 SteadyResult solveSteady(const SteadyProblem& problem, const SteadyOptions& options = {},
-                         const std::vector<double>* initialHalfRates = nullptr);
+                         const SteadyResult* previous = nullptr);
 
 // Several rates with continuation: starts from the rate nearest the middle of the plateau and
 // walks outwards, seeding each solve with the previous profile (interface moved by the lever

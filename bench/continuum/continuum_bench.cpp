@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -22,6 +23,9 @@
 using namespace rheoband::continuum;
 
 namespace {
+
+double gClustering = 0.0;  // argv[3]: B of SteadyOptions::clustering (0: uniform grid)
+double gClusterWidth = 3.0;  // argv[4]
 
 template <class F>
 double bestSeconds(F&& run) {
@@ -39,13 +43,32 @@ double bestSeconds(F&& run) {
 
 void line(const char* name, int cells, double tol, double es, double ep, double ew, double sec) {
   std::printf(
-      "{\"case\": \"%s\", \"cells\": %d, \"tolerance\": %.3g, \"stress_error\": %.3e, "
+      "{\"case\": \"%s\", \"clustering\": %g, \"cells\": %d, \"tolerance\": %.3g, \"stress_error\": %.3e, "
       "\"profile_error\": %.3e, \"width_error\": %.3e, \"seconds\": %.4e}\n",
-      name, cells, tol, es, ep, ew, sec);
+      name, gClustering, cells, tol, es, ep, ew, sec);
   std::fflush(stdout);
 }
 
 const std::vector<int> kGrids = {180, 300, 500, 900, 1500, 2700, 4500, 8100, 13500};
+const std::vector<int> kMappedGrids = {60, 100, 140, 200, 280, 400, 560, 800, 1120, 1600};
+
+// Six-point Lagrange interpolation of a uniform cell-centred profile on [0, H] (mirror ends).
+double interpolate(const std::vector<double>& g, double height, double y) {
+  const int n = static_cast<int>(g.size());
+  const double h = height / n;
+  const double t = y / h - 0.5;
+  const int k0 = static_cast<int>(std::floor(t)) - 2;
+  auto at = [&](int k) { return g[k < 0 ? -k - 1 : (k >= n ? 2 * n - 1 - k : k)]; };
+  double sum = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    double l = 1.0;
+    for (int j = 0; j < 6; ++j) {
+      if (j != i) l *= (t - (k0 + j)) / static_cast<double>(i - j);
+    }
+    sum += l * at(k0 + i);
+  }
+  return sum;
+}
 
 void steadyCubic() {
   SteadyProblem p;
@@ -54,17 +77,18 @@ void steadyCubic() {
   const double w = std::sqrt(2.0 * p.gradient.kappa0);
   p.height = 70.0 * w;
   p.rate = 2.0;
-  for (int cells : kGrids) {
+  for (int cells : gClustering > 0.0 ? kMappedGrids : kGrids) {
     for (double tol : {1e-6, 1e-9, 1e-12}) {
       SteadyOptions o;
       o.cells = cells;
       o.tolerance = tol;
+      o.clustering = gClustering;
+      o.clusterWidth = gClusterWidth;
       SteadyResult r;
       const double sec = bestSeconds([&] { r = solveSteady(p, o); });
-      const double h = p.height / cells;
       double ep = 0.0;
       for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
-        const double y = (k + 0.5) * h;
+        const double y = r.halfY[k];
         ep = std::max(ep, std::abs(r.halfRates[k] - (2.0 + std::tanh((0.25 * p.height - y) / w))));
       }
       line("steady-cubic", cells, tol, std::abs(r.selectedStress - 1.0), ep,
@@ -97,17 +121,19 @@ void steadyBump(const std::string& refDir) {
     writeProfile(refDir + "/bump_reference.txt", p.height / 2.0, ref.halfRates, ref.selectedStress,
                  ref.interfaceWidth);
   }
-  for (int cells : kGrids) {
+  for (int cells : gClustering > 0.0 ? kMappedGrids : kGrids) {
     for (double tol : {1e-6, 1e-9, 1e-12}) {
       SteadyOptions o;
       o.cells = cells;
       o.tolerance = tol;
+      o.clustering = gClustering;
+      o.clusterWidth = gClusterWidth;
       SteadyResult r;
       const double sec = bestSeconds([&] { r = solveSteady(p, o); });
-      const int ratio = kRef / cells;
       double ep = 0.0;
       for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
-        ep = std::max(ep, std::abs(r.halfRates[k] - ref.halfRates[ratio * k + ratio / 2]));
+        ep = std::max(ep, std::abs(r.halfRates[k] - interpolate(ref.halfRates, 0.5 * p.height,
+                                                                r.halfY[k])));
       }
       line("steady-bump", cells, tol, std::abs(r.selectedStress - ref.selectedStress), ep,
            std::abs(r.interfaceWidth / ref.interfaceWidth - 1.0), sec);
@@ -162,7 +188,9 @@ void transient(const std::string& refDir) {
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "steady-cubic";
-  const std::string refDir = argc > 2 ? argv[2] : "";
+  const std::string refDir = argc > 2 && std::string(argv[2]) != "-" ? argv[2] : "";
+  if (argc > 3) gClustering = std::atof(argv[3]);
+  if (argc > 4) gClusterWidth = std::atof(argv[4]);
   if (mode == "steady-cubic") steadyCubic();
   else if (mode == "steady-bump") steadyBump(refDir);
   else if (mode == "transient") transient(refDir);

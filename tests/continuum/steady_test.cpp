@@ -71,6 +71,39 @@ TEST(SteadyCubic, ProfileConvergesAtFourthOrder) {
   EXPECT_NEAR(std::log2(e2 / e3), 4.0, 0.1) << e2 << " " << e3;
 }
 
+// The interface-clustered grid (SteadyOptions::clustering) keeps the design order and the answers.
+double mappedTanhError(int cells, double f, SteadyResult* out = nullptr) {
+  const double kappa = 1e-2, w = tanhWidth(kappa), height = 70.0 * w;
+  SteadyOptions o;
+  o.cells = cells;
+  o.clustering = 10.0;
+  o.clusterWidth = 2.0;
+  const auto r = solveSteady(cubicProblem(kappa, height, 1.0 + 2.0 * f), o);
+  EXPECT_TRUE(r.banded) << r.message;
+  const double y0 = 0.5 * f * height;
+  double err = 0.0;
+  for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
+    err = std::max(err, std::abs(r.halfRates[k] - (2.0 + std::tanh((y0 - r.halfY[k]) / w))));
+  }
+  if (out) *out = r;
+  return err;
+}
+
+TEST(SteadyCubic, ClusteredGridConvergesAtFourthOrder) {
+  const double e1 = mappedTanhError(200, 0.5);
+  const double e2 = mappedTanhError(400, 0.5);
+  const double e3 = mappedTanhError(800, 0.5);
+  EXPECT_NEAR(std::log2(e1 / e2), 4.0, 0.1) << e1 << " " << e2;
+  EXPECT_NEAR(std::log2(e2 / e3), 4.0, 0.1) << e2 << " " << e3;
+  for (double f : {0.3, 0.7}) {
+    SteadyResult r;
+    EXPECT_LT(mappedTanhError(800, f, &r), 1e-7);
+    EXPECT_NEAR(r.selectedStress, 1.0, 1e-10);
+    EXPECT_NEAR(r.fractionHigh, f, 1e-8);
+    EXPECT_NEAR(r.interfaceWidth / tanhWidth(1e-2), 1.0, 0.01);
+  }
+}
+
 // Finite box at f = 1/2: g = g_m + A sn(lambda (L/4 - y) | m) on the half period, with
 // 4 K(m) sqrt(1 + m) = sqrt(2) L / w, A^2 = 2 m delta^2 / (1 + m), lambda^2 = a delta^2/(kappa (1+m)).
 TEST(SteadyCubic, FiniteBoxMatchesEllipticSolution) {
