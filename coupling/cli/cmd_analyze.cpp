@@ -127,12 +127,15 @@ int run(const AnalyzeOptions& o) {
   js["frames"] = s.samples;
   js["q"] = array(s.q);
   js["S"] = array(s.S);
+  js["S_sem"] = array(s.SSem);
   js["S00"] = array(s.S00);
   js["S11"] = array(s.S11);
   js["S01"] = array(s.S01);
   js["peak_window"] = {o.peakQMin, o.peakQMax};
   js["peak_q"] = s.peakQ;
   js["peak_S"] = s.peakS;
+  js["peak_S_sem"] = std::isfinite(s.peakSSem) ? Json(s.peakSSem) : Json(nullptr);
+  js["bin_width"] = s.binWidth;
   summary["structure_factor"] = js;
 
   const auto pr = profiles.result();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -273,13 +274,16 @@ void StructureFactor::sample(const ParticleState& state, const LeesEdwardsBox& b
     length_ = box.length();
     binWidth_ = options_.binWidth > 0.0 ? options_.binWidth : kTwoPi / length_;
     const auto bins = static_cast<std::size_t>(std::ceil(options_.qMax / binWidth_)) + 1;
-    for (auto* v : {&sumQ_, &sumS_, &sum00_, &sum11_, &sum01_, &count_}) v->assign(bins, 0.0);
+    for (auto* v : {&sumQ_, &sumS_, &sum00_, &sum11_, &sum01_, &count_, &sampleSum_, &sampleSum2_})
+      v->assign(bins, 0.0);
   } else if (box.length() != length_) {
     throw std::invalid_argument("structure factor: box length changed between samples (" +
                                 std::to_string(length_) + " -> " + std::to_string(box.length()) +
                                 "); use one StructureFactor per box size");
   }
   const DensityModes m = modes(state, box);
+  sampleS_.assign(count_.size(), 0.0);
+  sampleCount_.assign(count_.size(), 0.0);
   const double n = static_cast<double>(state.size());
   for (std::size_t i = 0; i < m.h.size(); ++i) {
     const double q = std::hypot(m.qx[i], m.qy[i]);
@@ -296,6 +300,14 @@ void StructureFactor::sample(const ParticleState& state, const LeesEdwardsBox& b
     sum11_[b] += weight * 2.0 * std::norm(r1) / n;
     sum01_[b] += weight * 2.0 * std::real(r0 * std::conj(r1)) / n;
     count_[b] += weight;
+    sampleS_[b] += weight * std::norm(r0 + r1) / n;
+    sampleCount_[b] += weight;
+  }
+  for (std::size_t b = 0; b < count_.size(); ++b) {
+    if (sampleCount_[b] == 0.0) continue;
+    const double s = sampleS_[b] / sampleCount_[b];
+    sampleSum_[b] += s;
+    sampleSum2_[b] += s * s;
   }
   ++samples_;
 }
@@ -303,6 +315,7 @@ void StructureFactor::sample(const ParticleState& state, const LeesEdwardsBox& b
 StructureFactorResult StructureFactor::result() const {
   StructureFactorResult r;
   r.samples = samples_;
+  r.binWidth = binWidth_;
   if (fft_ && options_.method == StructureFactorMethod::kFft) {
     r.gridX = fft_->m1;
     r.gridY = fft_->m2;
@@ -316,12 +329,21 @@ StructureFactorResult StructureFactor::result() const {
     r.S00.push_back(sum00_[b] / c);
     r.S11.push_back(sum11_[b] / c);
     r.S01.push_back(sum01_[b] / c);
+    const double ns = static_cast<double>(samples_);
+    if (samples_ > 1) {
+      const double mean = sampleSum_[b] / ns;
+      const double var = std::max(0.0, (sampleSum2_[b] - ns * mean * mean) / (ns - 1.0));
+      r.SSem.push_back(std::sqrt(var / ns));
+    } else {
+      r.SSem.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
     r.vectors.push_back(c);
     const double q = r.q.back();
     if (q >= options_.peakQMin && q <= options_.peakQMax && (!havePeak || r.S.back() > r.peakS)) {
       havePeak = true;
       r.peakQ = q;
       r.peakS = r.S.back();
+      r.peakSSem = r.SSem.back();
     }
   }
   return r;

@@ -50,10 +50,15 @@ DensityModes densityModesDirect(const ParticleState& state, const LeesEdwardsBox
 struct StructureFactorResult {
   std::vector<double> q;            // mean |q| of the vectors in each non-empty bin
   std::vector<double> S, S00, S11, S01;
+  // Standard error of S per bin from the spread of the per-sample bin values (samples taken as
+  // independent; NaN with one sample). Correlated samples make it too small: sample sparsely.
+  std::vector<double> SSem;
   std::vector<double> vectors;      // number of reciprocal vectors (full plane) summed per bin
   double peakQ = 0.0;               // q* and S* = S(q*): the largest S in [peakQMin, peakQMax]
   double peakS = 0.0;
+  double peakSSem = 0.0;
   std::size_t samples = 0;
+  double binWidth = 0.0;            // q* is known to this resolution
   int gridX = 0, gridY = 0;         // FFT grid used (0 for the direct sum)
 };
 
@@ -81,6 +86,8 @@ class StructureFactor {
   double binWidth_ = 0.0;
   double length_ = 0.0;
   std::vector<double> sumQ_, sumS_, sum00_, sum11_, sum01_, count_;
+  std::vector<double> sampleSum_, sampleSum2_;  // per-sample bin means of S, and their squares
+  std::vector<double> sampleS_, sampleCount_;    // scratch for the current sample
   std::size_t samples_ = 0;
   std::unique_ptr<FftWorkspace> fft_;
 };

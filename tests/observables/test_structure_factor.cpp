@@ -270,6 +270,27 @@ TEST(StructureFactor, FftMatchesTheDirectSumBelowOnePerMilleAndConvergesWithTheG
   EXPECT_GT(cic, e15);   // the PCS window with interlacing is what buys the accuracy
 }
 
+TEST(StructureFactor, AverageOfTwoSamplesHasTheMeanAndHalfTheDifferenceAsError) {
+  const double length = 30.0;
+  LeesEdwardsBox box(length);
+  box.setStrain(0.1);
+  StructureFactorOptions o;
+  o.method = StructureFactorMethod::kDirect;
+  StructureFactor a(o), b(o), both(o);
+  const ParticleState sa = idealGas(900, length, 0.5, 21), sb = jittered(30, length, 22);
+  a.sample(sa, box);
+  b.sample(sb, box);
+  both.sample(sa, box);
+  both.sample(sb, box);
+  const auto ra = a.result(), rb = b.result(), r = both.result();
+  ASSERT_EQ(r.q.size(), ra.q.size());
+  EXPECT_TRUE(std::isnan(ra.SSem.front()));  // one sample: no error
+  for (std::size_t i = 0; i < r.q.size(); ++i) {
+    EXPECT_NEAR(r.S[i], 0.5 * (ra.S[i] + rb.S[i]), 1e-12 * (1.0 + r.S[i]));
+    EXPECT_NEAR(r.SSem[i], 0.5 * std::abs(ra.S[i] - rb.S[i]), 1e-9 * (1.0 + r.S[i]));
+  }
+}
+
 TEST(StructureFactor, RejectsBadOptionsAndInputs) {
   StructureFactorOptions o;
   o.qMax = -1.0;
