@@ -1,2 +1,8 @@
 # coupling/: constitutive fits (test_fit).
 add_rheoband_test(test_fit SOURCES test_fit.cpp LIBS rheoband_coupling)
+# The command and the plotting script end to end, and bad input at the command line.
+if(TARGET rheoband)
+  add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_cli.sh $<TARGET_FILE:rheoband>
+                                ${PROJECT_SOURCE_DIR}/examples/plot_flowcurve.py)
+  set_tests_properties(fit_cli PROPERTIES LABELS unit TIMEOUT 120)
+endif()
