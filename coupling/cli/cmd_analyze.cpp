@@ -42,6 +42,7 @@ struct AnalyzeOptions {
   std::string method = "fft";
   std::string gsd;
   double streamZero = std::numeric_limits<double>::quiet_NaN();
+  int originEvery = 0;
 };
 
 // JSON numbers; NaN (an empty bin, a missing error) becomes null.
@@ -91,6 +92,7 @@ int run(const AnalyzeOptions& o) {
   p::FlowProfiles profiles(po);
   p::NonAffineOptions nao;
   nao.rate = po.rate;
+  nao.originEvery = o.originEvery;
   // Where the streaming velocity vanishes: LAMMPS at ylo (0 after the reader's shift), rheoband
   // and its GSD files at L/2.
   nao.streamingZeroY = std::isfinite(o.streamZero) ? o.streamZero : (isGsd ? 0.5 * length : 0.0);
@@ -175,6 +177,7 @@ int run(const AnalyzeOptions& o) {
     jd["lag"] = array(d.lag);
     jd["msd_x"] = array(d.msdX);
     jd["msd_y"] = array(d.msdY);
+    jd["origins"] = array(d.origins);
     jd["mean_square_vx"] = meanSem(d.meanSquareVx.mean, d.meanSquareVx.sem);
     jd["mean_square_vy"] = meanSem(d.meanSquareVy.mean, d.meanSquareVy.sem);
     jd["diffusion_x"] = meanSem(d.diffusionX.mean, d.diffusionX.sem);
@@ -211,6 +214,10 @@ void registerAnalyze(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"fft", "direct"}));
   cmd->add_option("--gsd", o->gsd, "also write the frames as a GSD file for viewers");
+  cmd->add_option("--origin-every", o->originEvery,
+                  "MSD: a new time origin every this many frames (0: the first frame only)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--stream-zero", o->streamZero,
                   "y (from the cell bottom) where the streaming velocity vanishes; default 0 for "
                   "LAMMPS dumps (vx = rate (y - ylo)), L/2 for GSD (rheoband's convention)");

@@ -65,6 +65,12 @@ NonAffineDynamics::NonAffineDynamics(NonAffineOptions options) : options_(option
   if (options_.groups < 2)
     throw std::invalid_argument("non-affine groups = " + std::to_string(options_.groups) +
                                 " is outside the allowed range [2, inf)");
+  if (options_.originEvery < 0)
+    throw std::invalid_argument("non-affine originEvery = " + std::to_string(options_.originEvery) +
+                                " is outside the allowed range [0, inf)");
+  if (options_.maxOrigins < 1)
+    throw std::invalid_argument("non-affine maxOrigins = " + std::to_string(options_.maxOrigins) +
+                                " is outside the allowed range [1, inf)");
 }
 
 void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox& box,
@@ -73,7 +79,8 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
   const double streamZero =
       std::isnan(options_.streamingZeroY) ? 0.5 * box.length() : options_.streamingZeroY;
   const std::size_t n = state.size();
-  const bool first = lag_.empty();
+  const bool first = samples_ == 0;
+  const auto groups = static_cast<std::size_t>(options_.groups);
   if (first) {
     std::int32_t maxId = -1;
     for (auto id : state.id) {
@@ -83,10 +90,10 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
       maxId = std::max(maxId, id);
     }
     const auto size = static_cast<std::size_t>(maxId + 1);
-    for (auto* v : {&x0_, &y0_, &yPrev_, &affine_}) v->assign(size, 0.0);
+    for (auto* v : {&yPrev_, &affine_, &xn_, &yn_}) v->assign(size, 0.0);
     seen_.assign(size, 0);
+    groupCount_.assign(groups, 0.0);
     particles_ = n;
-    t0_ = time;
   } else {
     if (n != particles_)
       throw std::invalid_argument("non-affine dynamics: particle count changed from " +
@@ -96,10 +103,7 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
                                   " is not after the previous sample time " + std::to_string(tPrev_));
   }
   const double dt = first ? 0.0 : time - tPrev_;
-  const auto groups = static_cast<std::size_t>(options_.groups);
-  std::vector<double> gx(groups, 0.0), gy(groups, 0.0);
-  if (first) groupCount_.assign(groups, 0.0);
-  double sx = 0.0, sy = 0.0, vx2 = 0.0, vy2 = 0.0;
+  double vx2 = 0.0, vy2 = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const auto id = static_cast<std::size_t>(state.id[j]);
     if (id >= seen_.size() || (first == (seen_[id] != 0)))
@@ -109,65 +113,97 @@ void NonAffineDynamics::sample(const ParticleState& state, const LeesEdwardsBox&
     const double Y = state.y[j] + state.unwrapY[j];
     if (first) {
       seen_[id] = 1;
-      x0_[id] = X;
-      y0_[id] = Y;
       groupCount_[id % groups] += 1.0;
     } else {
       affine_[id] += options_.rate * dt * (0.5 * (yPrev_[id] + Y) - streamZero);
     }
     yPrev_[id] = Y;
-    const double dx = X - x0_[id] - affine_[id];
-    const double dy = Y - y0_[id];
-    sx += dx * dx;
-    sy += dy * dy;
-    gx[id % groups] += dx * dx;
-    gy[id % groups] += dy * dy;
+    xn_[id] = X - affine_[id];
+    yn_[id] = Y;
     const double ux = state.vx[j] - options_.rate * (state.y[j] - streamZero);
     vx2 += ux * ux;
     vy2 += state.vy[j] * state.vy[j];
   }
   const double nn = static_cast<double>(n);
-  for (std::size_t g = 0; g < groups; ++g) {
-    const double c = std::max(groupCount_[g], 1.0);
-    gx[g] /= c;
-    gy[g] /= c;
-  }
-  lag_.push_back(time - t0_);
-  msdX_.push_back(sx / nn);
-  msdY_.push_back(sy / nn);
-  groupX_.push_back(std::move(gx));
-  groupY_.push_back(std::move(gy));
   v2x_.push_back(vx2 / nn);
   v2y_.push_back(vy2 / nn);
+
+  const bool newOrigin =
+      first || (options_.originEvery > 0 && samples_ % static_cast<std::size_t>(options_.originEvery) == 0 &&
+                origins_.size() < static_cast<std::size_t>(options_.maxOrigins));
+  if (newOrigin) origins_.push_back({samples_, time, xn_, yn_});
+  std::vector<double> gx(groups), gy(groups);
+  for (const auto& o : origins_) {
+    const std::size_t k = samples_ - o.index;
+    if (k >= lagSum_.size()) {
+      for (auto* v : {&lagSum_, &lagCount_, &msdXSum_, &msdYSum_}) v->resize(k + 1, 0.0);
+      groupXSum_.resize(k + 1, std::vector<double>(groups, 0.0));
+      groupYSum_.resize(k + 1, std::vector<double>(groups, 0.0));
+    }
+    std::fill(gx.begin(), gx.end(), 0.0);
+    std::fill(gy.begin(), gy.end(), 0.0);
+    double sx = 0.0, sy = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto id = static_cast<std::size_t>(state.id[j]);
+      const double dx = xn_[id] - o.xn[id], dy = yn_[id] - o.yn[id];
+      sx += dx * dx;
+      sy += dy * dy;
+      gx[id % groups] += dx * dx;
+      gy[id % groups] += dy * dy;
+    }
+    lagSum_[k] += time - o.time;
+    lagCount_[k] += 1.0;
+    msdXSum_[k] += sx / nn;
+    msdYSum_[k] += sy / nn;
+    for (std::size_t g = 0; g < groups; ++g) {
+      const double c = std::max(groupCount_[g], 1.0);
+      groupXSum_[k][g] += gx[g] / c;
+      groupYSum_[k][g] += gy[g] / c;
+    }
+  }
   tPrev_ = time;
+  ++samples_;
 }
 
 NonAffineResult NonAffineDynamics::result() const {
   NonAffineResult r;
-  r.lag = lag_;
-  r.msdX = msdX_;
-  r.msdY = msdY_;
-  r.samples = lag_.size();
+  r.samples = samples_;
   r.meanSquareVx = blockMeanSem(v2x_);
   r.meanSquareVy = blockMeanSem(v2y_);
   r.diffusionX = r.diffusionY = {kNan, kNan};
-  if (lag_.size() < 3) return r;
-  const double cut = options_.fitFrom * lag_.back();
-  const auto from = static_cast<std::size_t>(
-      std::lower_bound(lag_.begin(), lag_.end(), cut) - lag_.begin());
-  r.fitPoints = lag_.size() - from;
-  r.diffusionX.mean = 0.5 * slope(lag_, msdX_, from);
-  r.diffusionY.mean = 0.5 * slope(lag_, msdY_, from);
-  // Particle groups are independent; the spread of their slopes is the error of the mean slope.
   const std::size_t groups = groupCount_.size();
+  std::vector<std::vector<double>> groupX, groupY;
+  for (std::size_t k = 0; k < lagSum_.size(); ++k) {
+    const double c = lagCount_[k];
+    if (c == 0.0) continue;
+    r.lag.push_back(lagSum_[k] / c);
+    r.msdX.push_back(msdXSum_[k] / c);
+    r.msdY.push_back(msdYSum_[k] / c);
+    r.origins.push_back(c);
+    std::vector<double> gx(groups), gy(groups);
+    for (std::size_t g = 0; g < groups; ++g) {
+      gx[g] = groupXSum_[k][g] / c;
+      gy[g] = groupYSum_[k][g] / c;
+    }
+    groupX.push_back(std::move(gx));
+    groupY.push_back(std::move(gy));
+  }
+  if (r.lag.size() < 3) return r;
+  const double cut = options_.fitFrom * r.lag.back();
+  const auto from = static_cast<std::size_t>(
+      std::lower_bound(r.lag.begin(), r.lag.end(), cut) - r.lag.begin());
+  r.fitPoints = r.lag.size() - from;
+  r.diffusionX.mean = 0.5 * slope(r.lag, r.msdX, from);
+  r.diffusionY.mean = 0.5 * slope(r.lag, r.msdY, from);
+  // Particle groups are independent; the spread of their slopes is the error of the mean slope.
   for (int axis = 0; axis < 2; ++axis) {
-    const auto& series = axis == 0 ? groupX_ : groupY_;
+    const auto& series = axis == 0 ? groupX : groupY;
     std::vector<double> slopes;
     std::vector<double> y(series.size());
     for (std::size_t g = 0; g < groups; ++g) {
       if (groupCount_[g] == 0.0) continue;
       for (std::size_t i = 0; i < series.size(); ++i) y[i] = series[i][g];
-      slopes.push_back(0.5 * slope(lag_, y, from));
+      slopes.push_back(0.5 * slope(r.lag, y, from));
     }
     double m = 0.0, v = 0.0;
     for (double s : slopes) m += s;

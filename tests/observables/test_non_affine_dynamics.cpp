@@ -67,6 +67,8 @@ TEST(NonAffineDynamics, BallisticMotionGivesQuadraticMsdAndTheVelocitySquares) {
   NonAffineOptions o;
   o.rate = rate;
   NonAffineDynamics dyn(o);
+  o.originEvery = 5;  // origins at samples 0, 5, ..., 40: every origin sees the same u^2 t^2
+  NonAffineDynamics multi(o);
   LeesEdwardsBox box(length);
   bool crossed = false;
   for (int step = 0; step <= 40; ++step) {
@@ -80,6 +82,7 @@ TEST(NonAffineDynamics, BallisticMotionGivesQuadraticMsdAndTheVelocitySquares) {
     const ParticleState s = wrap(X, Y, ux, uy, box, rate, rng);
     crossed = crossed || std::any_of(s.unwrapY.begin(), s.unwrapY.end(), [](double v) { return v != 0.0; });
     dyn.sample(s, box, t);
+    multi.sample(s, box, t);
   }
   ASSERT_TRUE(crossed);
   const auto r = dyn.result();
@@ -88,6 +91,15 @@ TEST(NonAffineDynamics, BallisticMotionGivesQuadraticMsdAndTheVelocitySquares) {
     const double t2 = r.lag[k] * r.lag[k];
     EXPECT_NEAR(r.msdX[k], ux2 * t2, 1e-9 * (1.0 + ux2 * t2));
     EXPECT_NEAR(r.msdY[k], uy2 * t2, 1e-9 * (1.0 + uy2 * t2));
+  }
+  const auto m = multi.result();
+  ASSERT_EQ(m.lag.size(), 41u);
+  for (std::size_t k = 0; k < m.lag.size(); ++k) {
+    const double t2 = m.lag[k] * m.lag[k];
+    EXPECT_NEAR(m.lag[k], static_cast<double>(k) * dt, 1e-12);
+    EXPECT_DOUBLE_EQ(m.origins[k], std::floor((40.0 - static_cast<double>(k)) / 5.0) + 1.0);
+    EXPECT_NEAR(m.msdX[k], ux2 * t2, 1e-9 * (1.0 + ux2 * t2));
+    EXPECT_NEAR(m.msdY[k], uy2 * t2, 1e-9 * (1.0 + uy2 * t2));
   }
   EXPECT_NEAR(r.meanSquareVx.mean, ux2, 1e-12);
   EXPECT_NEAR(r.meanSquareVy.mean, uy2, 1e-12);
@@ -107,8 +119,11 @@ TEST(NonAffineDynamics, DiffusionGivesTheMsdOfTheIncrementsAndDyWithinItsError) 
   NonAffineOptions o;
   o.rate = rate;
   NonAffineDynamics dyn(o);
+  o.originEvery = 10;
+  NonAffineDynamics multi(o);
   LeesEdwardsBox box(length);
   std::vector<double> expectX, expectY;
+  std::vector<std::vector<double>> historyX, historyY;  // summed increments at every sample
   bool crossed = false;
   for (int step = 0; step <= 200; ++step) {
     const double t = step * dt;
@@ -129,6 +144,9 @@ TEST(NonAffineDynamics, DiffusionGivesTheMsdOfTheIncrementsAndDyWithinItsError) 
     const ParticleState s = wrap(X, Y, ux, uy, box, rate, rng);
     crossed = crossed || std::any_of(s.unwrapY.begin(), s.unwrapY.end(), [](double v) { return v != 0.0; });
     dyn.sample(s, box, t);
+    multi.sample(s, box, t);
+    historyX.push_back(dx);
+    historyY.push_back(dy);
     double sx = 0.0, sy = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       sx += dx[i] * dx[i];
@@ -149,6 +167,26 @@ TEST(NonAffineDynamics, DiffusionGivesTheMsdOfTheIncrementsAndDyWithinItsError) 
   EXPECT_NEAR(r.diffusionY.mean, diffusion, 4.0 * r.diffusionY.sem);
   EXPECT_NEAR(r.diffusionX.mean, diffusion, 4.0 * r.diffusionX.sem);
   EXPECT_EQ(r.fitPoints, 101u);
+
+  // Origins every 10 samples: the MSD is the mean over origins of the increments since each.
+  const auto m = multi.result();
+  ASSERT_EQ(m.lag.size(), 201u);
+  for (std::size_t k = 0; k < m.lag.size(); k += 7) {
+    double sum = 0.0, origins = 0.0;
+    for (std::size_t o0 = 0; o0 + k <= 200; o0 += 10) {
+      double s = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ddy = historyY[o0 + k][i] - historyY[o0][i];
+        s += ddy * ddy;
+      }
+      sum += s / static_cast<double>(n);
+      origins += 1.0;
+    }
+    EXPECT_DOUBLE_EQ(m.origins[k], origins);
+    EXPECT_NEAR(m.msdY[k], sum / origins, 1e-9 * (1.0 + sum / origins));
+  }
+  EXPECT_NEAR(m.diffusionY.mean, diffusion, 4.0 * m.diffusionY.sem);
+  EXPECT_LT(m.diffusionY.sem, 0.2 * diffusion);
 }
 
 TEST(NonAffineDynamics, RejectsTimeGoingBackAndChangedParticleSets) {
