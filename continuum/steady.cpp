@@ -406,7 +406,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   detail::check(KINInit(kin, residualFn, x.get()), "KINInit");
   detail::check(KINSetUserData(kin, &hp), "KINSetUserData");
   detail::check(KINSetLinearSolver(kin, ls.get(), jac.get()), "KINSetLinearSolver");
-  if (!std::getenv("RHEOBAND_DQ_JAC")) detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
+  detail::check(KINSetJacFn(kin, jacobianFn), "KINSetJacFn");
   detail::check(KINSetErrHandlerFn(kin, silentErrors, nullptr), "KINSetErrHandlerFn");
   detail::check(KINSetFuncNormTol(kin, opt.tolerance), "KINSetFuncNormTol");
   detail::check(KINSetScaledStepTol(kin, stepTol), "KINSetScaledStepTol");

@@ -47,6 +47,10 @@ bool isFitModel(const std::string& model) {
 
 }  // namespace
 
+std::shared_ptr<const continuum::FlowCurve> asContinuumCurve(std::unique_ptr<FittedCurve> fit) {
+  return std::make_shared<FitFlowCurve>(std::move(fit));
+}
+
 std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string& path) {
   namespace fs = std::filesystem;
   const std::string file =
@@ -92,7 +96,8 @@ const std::vector<std::string>& continuumSceneKeys() {
         "continuum.height",        "continuum.rate",       "continuum.rates",
         "continuum.kappa",         "continuum.kappa_form", "continuum.kappa_slope",
         "continuum.cells",         "continuum.cells_per_width", "continuum.band_pairs",
-        "continuum.tolerance",     "continuum.flow_curve.model", "continuum.flow_curve.file",
+        "continuum.tolerance",     "continuum.clustering", "continuum.cluster_width",
+        "continuum.flow_curve.model", "continuum.flow_curve.file",
     };
     std::set<std::string> params;
     for (const auto& [model, list] : continuum::flowCurveModels()) {
@@ -130,6 +135,8 @@ ContinuumScene readContinuumScene(const Scene& scene) {
   cs.options.cellsPerWidth = scene.real("continuum.cells_per_width", 12.0, closed(2.0, 1e4));
   cs.options.bandPairs = static_cast<int>(scene.integer("continuum.band_pairs", 1, closed(1, 1000)));
   cs.options.tolerance = scene.real("continuum.tolerance", 1e-12, closed(1e-16, 1e-2));
+  cs.options.clustering = scene.real("continuum.clustering", 0.0, closed(0.0, 1e4));
+  cs.options.clusterWidth = scene.real("continuum.cluster_width", 4.0, closed(0.1, 1e3));
 
   const bool hasFile = scene.has("continuum.flow_curve.file");
   const bool hasModel = scene.has("continuum.flow_curve.model");

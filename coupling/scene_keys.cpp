@@ -20,6 +20,7 @@ const std::set<std::string>& knownSceneKeys() {
       "continuum.height", "continuum.rate", "continuum.rates", "continuum.kappa",
       "continuum.kappa_form", "continuum.kappa_slope", "continuum.cells",
       "continuum.cells_per_width", "continuum.band_pairs", "continuum.tolerance",
+      "continuum.clustering", "continuum.cluster_width",
       "continuum.flow_curve.model", "continuum.flow_curve.file",
       // flow-curve parameters (continuum/flow_curve.hpp, flowCurveModels())
       "continuum.flow_curve.sigma_star", "continuum.flow_curve.a", "continuum.flow_curve.delta",
@@ -29,7 +30,8 @@ const std::set<std::string>& knownSceneKeys() {
       "continuum.flow_curve.overshoot", "continuum.flow_curve.g_c", "continuum.flow_curve.B",
       "continuum.flow_curve.sigma_a", "continuum.flow_curve.tau_a", "continuum.flow_curve.m",
       // coupling steps
-      "flowcurve.parallel", "fit.*", "predict.*", "band.*", "compare.*", "pipeline.*", "observables.*", "ramp.*",
+      "flowcurve.parallel", "fit.*", "predict.draws", "predict.seed", "band.n", "band.rates", "band.transient_strain", "band.measure_strain", "band.bins",
+      "band.window_strain", "band.parallel", "ramp.rates", "ramp.strain_per_rate", "observables.*",
   };
   return keys;
 }

@@ -49,7 +49,7 @@ std::string selectionRule(continuum::KappaForm form) {
   return "plain equal areas (gradient term kappa g'')";
 }
 
-coupling::Json resultJson(const continuum::SteadyResult& r) {
+coupling::Json resultJson(const continuum::SteadyResult& r, double clustering) {
   coupling::Json j;
   j["rate"] = r.rate;
   j["banded"] = r.banded;
@@ -81,6 +81,7 @@ coupling::Json resultJson(const continuum::SteadyResult& r) {
                  {"jacobian_evaluations", r.jacobianEvaluations},
                  {"relaxation_steps", r.relaxationSteps},
                  {"cells", r.cells},
+                 {"clustering", clustering},
                  {"cells_per_width", r.cellsPerWidth},
                  {"wall_seconds", r.wallSeconds}};
   return j;
@@ -158,7 +159,7 @@ void runPredict(const PredictCommand& cmd) {
   coupling::Json list = coupling::Json::array();
   double wall = 0.0;
   for (const auto& r : results) {
-    list.push_back(resultJson(r));
+    list.push_back(resultJson(r, cs.options.clustering));
     wall += r.wallSeconds;
     for (const auto& w : r.warnings) std::fprintf(stderr, "rheoband: warning: rate %g: %s\n", r.rate, w.c_str());
   }
