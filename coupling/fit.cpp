@@ -229,7 +229,9 @@ std::vector<VectorXd> resampleParameters(const FlowModel& model, const VectorXd&
   std::vector<VectorXd> out;
   if (draws <= 0 || cov.size() == 0 || !cov.allFinite()) return out;
   const VectorXd t = internalJacobian(model, theta);
-  const VectorXd tInv = t.cwiseInverse();
+  VectorXd tInv(t.size());
+  for (Eigen::Index j = 0; j < t.size(); ++j)
+    tInv(j) = cov(j, j) == 0.0 ? 0.0 : 1.0 / t(j);  // held fixed (at a bound)
   const MatrixXd covInternal = tInv.asDiagonal() * cov * tInv.asDiagonal();
   const MatrixXd l = samplingFactor(covInternal);
   const VectorXd p0 = toInternal(model, theta);
@@ -489,24 +491,52 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
   for (int i = 0; i < n; ++i)
     fit.fitted(i) = model.stress(points[static_cast<std::size_t>(i)].rate, fit.parameters);
 
+  // A constrained parameter that ran to its bound (a log-parameter sliding to 0, m at its upper
+  // bound) no longer moves the residuals in its fit coordinate: a unit step of it changes the
+  // whitened residuals by less than kBoundSensitivity. Its linearised error would be meaningless
+  // (and it would dominate the resampling), so it is held fixed: covariance rows and columns 0.
+  constexpr double kBoundSensitivity = 1e-6;
+  const auto positive = model.positive();
+  const VectorXd dTheta = internalJacobian(model, fit.parameters);
+  fit.atBound.assign(static_cast<std::size_t>(k), false);
+  std::vector<int> freeCols;
+  for (int c = 0; c < k; ++c) {
+    const bool bound = positive[static_cast<std::size_t>(c)] &&
+                       !(j.col(c).norm() * std::abs(dTheta(c)) >= kBoundSensitivity);
+    fit.atBound[static_cast<std::size_t>(c)] = bound;
+    if (!bound) freeCols.push_back(c);
+  }
+  const auto kf = static_cast<Eigen::Index>(freeCols.size());
+  MatrixXd jf(n, kf);
+  for (Eigen::Index c = 0; c < kf; ++c) jf.col(c) = j.col(freeCols[static_cast<std::size_t>(c)]);
+
   // (J^T W J)^-1 in physical parameters, through the SVD of the column-equilibrated whitened
   // Jacobian so that parameters of very different magnitude do not spoil the inverse.
-  VectorXd colScale(k);
-  for (int c = 0; c < k; ++c) {
-    const double norm = j.col(c).norm();
-    colScale(c) = norm > 0.0 ? 1.0 / norm : 1.0;
-  }
-  const MatrixXd js = j * colScale.asDiagonal();
-  Eigen::JacobiSVD<MatrixXd> svd(js, Eigen::ComputeThinV);
-  const VectorXd sv = svd.singularValues();
-  fit.conditionNumber = sv(k - 1) > 0.0 ? sv(0) / sv(k - 1) : kInf;
-  MatrixXd cov(k, k);
-  if (sv(k - 1) > 0.0) {
-    const MatrixXd& v = svd.matrixV();
-    cov = colScale.asDiagonal() * (v * sv.cwiseAbs2().cwiseInverse().asDiagonal() * v.transpose()) *
-          colScale.asDiagonal();
-  } else {
-    cov.setConstant(kNaN);  // not identifiable: reported as nulls
+  MatrixXd cov = MatrixXd::Zero(k, k);
+  fit.conditionNumber = 1.0;
+  if (kf > 0) {
+    VectorXd colScale(kf);
+    for (Eigen::Index c = 0; c < kf; ++c) {
+      const double norm = jf.col(c).norm();
+      colScale(c) = norm > 0.0 ? 1.0 / norm : 1.0;
+    }
+    const MatrixXd js = jf * colScale.asDiagonal();
+    Eigen::JacobiSVD<MatrixXd> svd(js, Eigen::ComputeThinV);
+    const VectorXd sv = svd.singularValues();
+    fit.conditionNumber = sv(kf - 1) > 0.0 ? sv(0) / sv(kf - 1) : kInf;
+    MatrixXd covFree(kf, kf);
+    if (sv(kf - 1) > 0.0) {
+      const MatrixXd& v = svd.matrixV();
+      covFree = colScale.asDiagonal() *
+                (v * sv.cwiseAbs2().cwiseInverse().asDiagonal() * v.transpose()) *
+                colScale.asDiagonal();
+    } else {
+      covFree.setConstant(kNaN);  // not identifiable: reported as nulls
+    }
+    for (Eigen::Index a = 0; a < kf; ++a)
+      for (Eigen::Index b = 0; b < kf; ++b)
+        cov(freeCols[static_cast<std::size_t>(a)], freeCols[static_cast<std::size_t>(b)]) =
+            covFree(a, b);
   }
   if (options.scaleCovariance) cov *= fit.reducedChi2;
   fit.covariance = cov;
@@ -687,10 +717,14 @@ Json fitSummaryJson(const FitReport& report, const FitOptions& options, const Js
     for (std::size_t j = 0; j < names.size(); ++j) {
       const auto jj = static_cast<Eigen::Index>(j);
       params[names[j]] = number(f.parameters(jj));
-      sems[names[j]] = number(std::sqrt(f.covariance(jj, jj)));
+      sems[names[j]] = f.atBound[j] ? Json(nullptr) : number(std::sqrt(f.covariance(jj, jj)));
     }
     m["parameters"] = params;
     m["sem"] = sems;
+    Json bound = Json::array();
+    for (std::size_t j = 0; j < names.size(); ++j)
+      if (f.atBound[j]) bound.push_back(names[j]);
+    m["at_bound"] = bound;
     m["parameter_names"] = names;
     m["covariance"] = matrixJson(f.covariance);
     m["chi2"] = number(f.chi2);

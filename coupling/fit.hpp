@@ -73,6 +73,8 @@ struct ModelFit {
   std::string model;
   Eigen::VectorXd parameters;
   Eigen::MatrixXd covariance;  // of `parameters` (physical, not log), as reported
+  // Parameters that ran to a bound of their constraint; held fixed (zero rows and columns).
+  std::vector<bool> atBound;
   double chi2 = 0.0;
   int dof = 0;
   double reducedChi2 = 0.0;

@@ -555,3 +555,47 @@ TEST(FitBadInput, SceneOptions) {
   e = errorOf([&] { rc::fitOptionsFromScene(scene3); });
   EXPECT_NE(e.find("scene key fit.modles is unknown"), std::string::npos) << e;
 }
+
+// A drop sharper than the bound of m: the fit runs m to the bound, where it is held fixed; the
+// covariance of the other parameters is then the inverse of J^T W J over those alone (computed
+// here from a finite-difference Jacobian), and resampling never moves m.
+TEST(Fit, ParameterAtItsBoundIsHeldFixed) {
+  const auto& m = rc::flowModel("attractive_power");
+  const VectorXd truth = vec({3e-3, 1e3, 40.0, 0.1, 1.5});
+  const auto pts = synthetic(m, truth, logRates(1e-4, 1e-1, 13), 0.02, nullptr);
+  rc::FitOptions o;
+  o.draws = 100;
+  const auto fit = rc::fitModel(m, pts, o);
+  ASSERT_EQ(fit.atBound.size(), 5u);
+  EXPECT_TRUE(fit.atBound[2]);
+  EXPECT_NEAR(fit.parameters(2), rc::kMaxAttractiveExponent, 1e-6);
+  EXPECT_EQ(fit.covariance.row(2).norm(), 0.0);
+  EXPECT_EQ(fit.covariance.col(2).norm(), 0.0);
+  std::vector<Eigen::Index> freeCols;
+  for (Eigen::Index c = 0; c < 5; ++c)
+    if (!fit.atBound[static_cast<std::size_t>(c)]) freeCols.push_back(c);
+  ASSERT_FALSE(freeCols.empty());
+  const VectorXd s = rc::flooredSem(pts, o.semFloorRelative);
+  Eigen::MatrixXd j(static_cast<Eigen::Index>(pts.size()), static_cast<Eigen::Index>(freeCols.size()));
+  for (std::size_t c = 0; c < freeCols.size(); ++c) {
+    const auto p = freeCols[c];
+    const double h = 1e-6 * std::abs(fit.parameters(p));
+    VectorXd tp = fit.parameters, tm = fit.parameters;
+    tp(p) += h;
+    tm(p) -= h;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      j(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) =
+          (m.stress(pts[i].rate, tp) - m.stress(pts[i].rate, tm)) / (2.0 * h) /
+          s(static_cast<Eigen::Index>(i));
+  }
+  const Eigen::MatrixXd expected = (j.transpose() * j).inverse();
+  for (std::size_t a = 0; a < freeCols.size(); ++a)
+    for (std::size_t b = 0; b < freeCols.size(); ++b) {
+      const double e = expected(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      EXPECT_NEAR(fit.covariance(freeCols[a], freeCols[b]), e,
+                  1e-5 * std::sqrt(expected(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)) *
+                                   expected(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(b))));
+    }
+  const rc::FittedCurve curve(fit.model, fit.parameters, fit.covariance);
+  for (const auto& draw : curve.resample(20, 3)) EXPECT_EQ(draw.parameters()(2), fit.parameters(2));
+}
