@@ -105,6 +105,8 @@ SteadyResult homogeneous(const SteadyProblem& p, const std::string& why) {
   r.rate = p.rate;
   r.selectedStress = p.curve->stress(p.rate);
   r.rateLow = r.rateHigh = p.rate;
+  r.y = {0.0, p.height};  // the flat profile, by its two ends
+  r.g = {p.rate, p.rate};
   return r;
 }
 

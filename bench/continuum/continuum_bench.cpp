@@ -3,8 +3,9 @@
 //   steady-bump   0.1 g + 2 g exp(-g), kappa = 2e-3, L = 20, Gamma = 3: errors against the
 //                 40500-cell solution (written to REFDIR/bump_reference.txt for the scipy peer)
 //   transient     momentum form on the cubic from a distorted band pair to t = 0.5: errors
-//                 against a 13500-cell, rtol 1e-12 run (REFDIR/transient_reference.txt)
-// Each line: {"case", "cells", "tolerance", "stress_error", "profile_error", "width_error",
+//                 against a 40500-cell, rtol 1e-12 run (REFDIR/transient_reference.txt)
+// Optional ARGS 3, 4: the steady grid clustering B and width factor (SteadyOptions).
+// Each line: {"case", "clustering", "cells", "tolerance", "stress_error", "profile_error", "width_error",
 // "seconds"} with seconds the best of several repeats. The grids are odd divisors of the
 // reference grid, so every coarse cell centre is a reference cell centre.
 #include <algorithm>
@@ -159,7 +160,7 @@ void transient(const std::string& refDir) {
   p.height = 10.0;
   p.rate = 2.0;
   const double w = std::sqrt(2.0 * p.gradient.kappa0);
-  constexpr int kRef = 13500;
+  constexpr int kRef = 40500;
   TransientOptions o;
   o.endTime = 0.5;
   o.outputTimes = {0.5};
@@ -168,7 +169,7 @@ void transient(const std::string& refDir) {
   o.absoluteTolerance = 1e-14;
   const TransientResult ref = integrateMomentum(p, transientStart(kRef, p.height, w), o);
   if (!refDir.empty()) writeProfile(refDir + "/transient_reference.txt", p.height, ref.g, 0, 0);
-  for (int cells : {180, 300, 500, 900, 1500, 2700, 4500}) {
+  for (int cells : {180, 300, 500, 900, 1500, 2700, 4500, 8100}) {
     for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
       TransientOptions oc = o;
       oc.relativeTolerance = tol;

@@ -10,7 +10,7 @@ discretization as continuum/transient.cpp, with its analytic sparse Jacobian.
 
 Errors are measured like the C++ side: the steady profile at scipy's own mesh nodes against the
 exact tanh (cubic) or a cubic spline of the C++ 40500-cell reference (bump); the transient at the
-cell centres against the C++ 13500-cell, rtol 1e-12 reference. Times: best of several repeats.
+cell centres against the C++ 40500-cell, rtol 1e-12 reference. Times: best of several repeats.
 Usage: /usr/bin/python3 scipy_peer.py MODE REFDIR  (prints JSON lines)
 """
 import json
@@ -125,7 +125,7 @@ def transient(refdir):
         f.readline()
         ref = np.loadtxt(f)
     kref = len(ref)
-    for cells in (180, 300, 500, 900, 1500, 2700, 4500):
+    for cells in (180, 300, 500, 900, 1500, 2700, 4500, 8100):
         h = height / cells
         yc = (np.arange(cells) + 0.5) * h
         g0 = 2.0 + 0.9 * (np.tanh((yc - 0.25 * height) / (1.5 * w)) -
