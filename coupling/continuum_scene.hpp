@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "continuum/steady.hpp"
+#include "coupling/fit.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/summary.hpp"
 
@@ -24,6 +25,9 @@ ContinuumScene readContinuumScene(const Scene& scene);
 // models of continuum/flow_curve.hpp are accepted too. rate_range, when present, is the data
 // range: rates outside it are errors.
 std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string& path);
+
+// A fitted curve seen through the continuum's flow-curve interface (for resampled predictions).
+std::shared_ptr<const continuum::FlowCurve> asContinuumCurve(std::unique_ptr<FittedCurve> fit);
 
 // The keys readContinuumScene reads (for knownSceneKeys).
 const std::vector<std::string>& continuumSceneKeys();
