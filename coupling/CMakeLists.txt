@@ -27,6 +27,8 @@ target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 
 # Observables on existing LAMMPS dumps: `rheoband analyze`.
 if(RHEOBAND_OBSERVABLES)
-  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp)
+  target_sources(rheoband_coupling PRIVATE band.cpp pipeline.cpp)
+  target_compile_definitions(rheoband_coupling PRIVATE RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp)
   target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)
 endif()

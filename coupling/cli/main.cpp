@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   rheoband::cli::registerPredict(app);
 #ifdef RHEOBAND_HAVE_ANALYZE  // built with the observables (RHEOBAND_OBSERVABLES)
   rheoband::cli::registerAnalyze(app);
+  rheoband::cli::registerBand(app);
+  rheoband::cli::registerPipeline(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,0 +1,220 @@
+#include "coupling/band.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <omp.h>
+
+#include "coupling/particle_scene.hpp"
+#include "coupling/shear_summary.hpp"
+#include "particle/observables/band_analysis.hpp"
+#include "particle/observables/flow_profiles.hpp"
+
+namespace rheoband::coupling {
+
+namespace {
+
+struct BandScene {
+  ParticleScene particles;
+  std::vector<double> rates;
+  bool ramp = false;
+  int bins = 0;
+  double windowStrain = 1.0;
+};
+
+BandScene readBandScene(const Scene& scene) {
+  BandScene b;
+  b.particles = readParticleScene(scene, true);
+  auto& ps = b.particles;
+  ps.system.n = scene.integer("band.n", ps.system.n, closed(2, 2e8));
+  if (scene.has("ramp.rates")) {
+    if (scene.has("band.rates")) {
+      throw std::invalid_argument("scene keys band.rates and ramp.rates are exclusive: give one");
+    }
+    b.rates = scene.realList("ramp.rates", above(0.0));
+    b.ramp = true;
+    const double perRate = scene.real("ramp.strain_per_rate", 20.0, above(0.0));
+    ps.transientStrain = 0.0;
+    ps.measureStrain = perRate;
+  } else {
+    b.rates = scene.has("band.rates") ? scene.realList("band.rates", above(0.0)) : ps.rates;
+    ps.transientStrain = scene.real("band.transient_strain", ps.transientStrain, atLeast(0.0));
+    ps.measureStrain = scene.real("band.measure_strain", ps.measureStrain, above(0.0));
+  }
+  const double length = particle::boxLength(ps.system);
+  // default: bins of about two small diameters, at least 10
+  b.bins = static_cast<int>(scene.integer("band.bins", std::max(10, static_cast<int>(length / 2.0)),
+                                          closed(4, 100000)));
+  b.windowStrain = scene.real("band.window_strain", 1.0, above(0.0));
+  particle::validate(ps.system, ps.integrator);
+  return b;
+}
+
+// Per-particle shear stress W_i with sum W_i = area * sigma_xy (virial + kinetic), and z_i.
+void perParticle(const particle::Simulation& sim, std::vector<double>& stress,
+                 std::vector<double>& contacts) {
+  const auto& s = sim.state();
+  const auto& sums = sim.pairSums();
+  const double half = 0.5 * sim.box().length();
+  stress.resize(s.size());
+  contacts.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double cx = s.vx[i] - sim.rate() * (s.y[i] - half);
+    stress[i] = -0.5 * (sums.virialXY[i] + sums.virialYX[i]) - cx * s.vy[i];
+    contacts[i] = 2.0 * (sums.repulsive[i] + sums.attractive[i]);
+  }
+}
+
+Json fitJson(const particle::TanhPairFit& f) {
+  Json j;
+  j["banded"] = f.banded;
+  j["converged"] = f.converged;
+  j["rate_low"] = meanSem(f.gLow, f.gLowSem);
+  j["rate_high"] = meanSem(f.gHigh, f.gHighSem);
+  j["fluid_fraction"] = meanSem(f.fluidFraction, f.fluidFractionSem);
+  j["solid_fraction"] = meanSem(f.solidFraction, f.solidFractionSem);
+  j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
+  j["centre"] = meanSem(f.centre, f.centreSem);
+  j["reduced_chi2"] = f.dof > 0 ? f.chi2 / f.dof : NAN;
+  return j;
+}
+
+void writeProfiles(const std::string& path, const std::vector<particle::FlowProfilesResult>& profiles,
+                   const std::vector<particle::BandResult>& bands, const std::vector<double>& rates) {
+  const std::string tmp = path + ".tmp";
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error("cannot create " + tmp);
+  auto put = [](hid_t g, const char* name, const std::vector<double>& v) {
+    const hsize_t n = v.size();
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t set = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(set);
+    H5Sclose(space);
+  };
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const hid_t g = H5Gcreate2(file, fmt::format("rate_{:02d}", k).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const auto& p = profiles[k];
+    put(g, "rate", {rates[k]});
+    put(g, "y", p.y);
+    put(g, "vx", p.vx);
+    put(g, "vx_sem", p.vxSem);
+    put(g, "local_rate", p.localRate);
+    put(g, "local_rate_sem", p.localRateSem);
+    put(g, "density", p.density);
+    put(g, "area_fraction", p.areaFraction);
+    put(g, "stress_xy", p.stressXy);
+    put(g, "z", p.z);
+    put(g, "band_centre_time", bands[k].time);
+    put(g, "band_centre", bands[k].centre);
+    put(g, "centred_y", bands[k].centredY);
+    put(g, "centred_local_rate", bands[k].centredRate);
+    put(g, "centred_local_rate_sem", bands[k].centredRateSem);
+    H5Gclose(g);
+  }
+  H5Fclose(file);
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
+  const BandScene bs = readBandScene(scene);
+  const auto& ps = bs.particles;
+  std::filesystem::create_directories(outDir);
+  const std::string sceneText = scene.toToml();
+  const std::size_t runs = bs.ramp ? 1 : bs.rates.size();
+  const std::size_t profilesCount = bs.rates.size();
+  std::vector<particle::FlowProfilesResult> profiles(profilesCount);
+  std::vector<particle::BandResult> bands(profilesCount);
+  std::vector<Json> points(profilesCount);
+  std::vector<std::string> errors(runs);
+  std::atomic<std::size_t> next{0};
+  const double length = particle::boxLength(ps.system);
+  const int workers = static_cast<int>(scene.integer(
+      "band.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())), closed(1, 256)));
+  const int threadsPerRun = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) /
+                                            std::min<int>(workers, static_cast<int>(runs)));
+  auto work = [&]() {
+    omp_set_num_threads(threadsPerRun);
+    for (std::size_t r = next++; r < runs; r = next++) {
+      try {
+        const std::string dir = (std::filesystem::path(outDir) / fmt::format("run_{:02d}", r)).string();
+        std::filesystem::create_directories(dir);
+        particle::ShearRunOptions o = shearOptions(ps, bs.rates[r]);
+        if (bs.ramp) {
+          o.stages.clear();
+          for (double rate : bs.rates) o.stages.push_back({rate, 0.0, ps.measureStrain});
+        }
+        o.progress = ps.progress && runs == 1;
+        o.scene = sceneText + fmt::format("\n# band run {}\n", r);
+        o.h5mdPath = dir + "/shear.h5";
+        o.checkpointPath = dir + "/checkpoint.bin";
+        if (fresh) std::filesystem::remove(o.checkpointPath);
+        std::vector<particle::FlowProfiles> local;
+        for (double rate : bs.ramp ? bs.rates : std::vector<double>{bs.rates[r]}) {
+          local.emplace_back(particle::FlowProfileOptions{bs.bins, rate, bs.windowStrain});
+        }
+        std::vector<double> stress, contacts;
+        o.hook = [&](const particle::Simulation& sim, std::size_t stage) {
+          perParticle(sim, stress, contacts);
+          local[stage].sample(sim.state(), sim.box(), sim.time(), {&stress, &contacts});
+        };
+        const particle::ShearRunResult run = particle::runShear(ps.system, ps.integrator, o);
+        if (run.stopped) throw std::runtime_error("run stopped");
+        for (std::size_t s = 0; s < local.size(); ++s) {
+          local[s].closeWindow();
+          const std::size_t k = bs.ramp ? s : r;
+          profiles[k] = local[s].result();
+          particle::BandAnalysis analysis;
+          analysis.addWindows(profiles[k], length);
+          bands[k] = analysis.result();
+          Json point = stageJson(run.stages[s]);
+          point["band"] = fitJson(bands[k].centredFit);
+          point["band"]["banded_window_fraction"] = bands[k].bandedFraction;
+          point["band"]["windows"] = bands[k].fits.size();
+          std::vector<Json> centres;
+          for (std::size_t w = 0; w < bands[k].centre.size(); ++w) {
+            centres.push_back({{"time", bands[k].time[w]}, {"centre", bands[k].centre[w]},
+                               {"banded", bands[k].fits[w].banded}});
+          }
+          point["band"]["centre_series"] = centres;
+          point["profile"] = {{"y", bands[k].centredY},
+                              {"local_rate", bands[k].centredRate},
+                              {"local_rate_sem", bands[k].centredRateSem}};
+          point["cpu_seconds"] = run.wallSeconds * threadsPerRun;
+          points[k] = point;
+        }
+      } catch (const std::exception& e) {
+        errors[r] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(runs)); ++w) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  for (std::size_t r = 0; r < runs; ++r) {
+    if (!errors[r].empty()) throw std::runtime_error(fmt::format("band run {}: {}", r, errors[r]));
+  }
+  writeProfiles((std::filesystem::path(outDir) / "band.h5").string(), profiles, bands, bs.rates);
+  Json summary;
+  summary["command"] = "band";
+  summary["n"] = ps.system.n;
+  summary["height"] = length;
+  summary["ramp"] = bs.ramp;
+  summary["points"] = points;
+  double cpu = 0;
+  for (const auto& p : points) cpu += p.value("cpu_seconds", 0.0);
+  summary["cpu_seconds"] = bs.ramp ? points.front().value("cpu_seconds", 0.0) : cpu;
+  summary["scene"] = sceneText;
+  writeJsonFile(outDir, summary);
+  return summary;
+}
+
+}  // namespace rheoband::coupling

@@ -1,0 +1,260 @@
+#include "coupling/pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "continuum/steady.hpp"
+#include "coupling/band.hpp"
+#include "coupling/continuum_scene.hpp"
+#include "coupling/flowcurve.hpp"
+#include "coupling/particle_scene.hpp"
+#include "particle/system_params.hpp"
+
+namespace rheoband::coupling {
+
+namespace {
+
+continuum::SteadyProblem problemFor(const FittedCurve& fit, double height, double kappa) {
+  continuum::SteadyProblem p;
+  p.curve = asContinuumCurve(std::make_unique<FittedCurve>(fit));
+  p.gradient.kappa0 = kappa;
+  p.height = height;
+  return p;
+}
+
+double stdDev(const std::vector<double>& v) {
+  if (v.size() < 2) return NAN;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+const Json* findByRate(const Json& list, double rate) {
+  for (const auto& p : list) {
+    if (std::abs(p["rate"].get<double>() - rate) <= 1e-9 * rate) return &p;
+  }
+  return nullptr;
+}
+
+double meanOf(const Json& j) { return j.is_object() && j["mean"].is_number() ? j["mean"].get<double>() : NAN; }
+
+}  // namespace
+
+Json predictBands(const FittedCurve& fit, const PredictionRequest& request) {
+  const auto central = continuum::solveSteadySweep(problemFor(fit, request.height, request.kappa),
+                                                   request.rates);
+  // resampled fits: the spread of each output is its uncertainty
+  std::vector<std::vector<double>> fraction(request.rates.size()), stress(request.rates.size()),
+      width(request.rates.size()), low(request.rates.size()), high(request.rates.size());
+  int failed = 0;
+  if (request.draws > 0 && fit.covariance().size() > 0) {
+    for (const auto& draw : fit.resample(request.draws, request.seed)) {
+      try {
+        const auto results =
+            continuum::solveSteadySweep(problemFor(draw, request.height, request.kappa), request.rates);
+        for (std::size_t k = 0; k < results.size(); ++k) {
+          const auto& r = results[k];
+          // a draw whose curve does not band at this rate has fluid fraction 0 or 1
+          fraction[k].push_back(r.banded ? r.fractionHigh : (request.rates[k] < r.rateLow ? 0.0 : 1.0));
+          stress[k].push_back(r.selectedStress);
+          if (r.banded) {
+            width[k].push_back(r.interfaceWidth);
+            low[k].push_back(r.rateLow);
+            high[k].push_back(r.rateHigh);
+          }
+        }
+      } catch (const std::exception&) {
+        ++failed;  // e.g. a draw whose window left the data range
+      }
+    }
+  }
+  Json list = Json::array();
+  for (std::size_t k = 0; k < central.size(); ++k) {
+    const auto& r = central[k];
+    Json j;
+    j["rate"] = r.rate;
+    j["banded"] = r.banded;
+    j["message"] = r.message;
+    j["selected_stress"] = meanSem(r.selectedStress, stdDev(stress[k]));
+    j["rate_low"] = meanSem(r.rateLow, stdDev(low[k]));
+    j["rate_high"] = meanSem(r.rateHigh, stdDev(high[k]));
+    j["fraction_high"] = meanSem(r.banded ? r.fractionHigh : 0.0, stdDev(fraction[k]));
+    j["interface_width"] = meanSem(r.banded ? r.interfaceWidth : NAN, stdDev(width[k]));
+    j["profile"] = {{"y", r.y}, {"g", r.g}};
+    j["solver"] = {{"newton_iterations", r.newtonIterations}, {"cells", r.cells},
+                   {"residual", r.residual}, {"wall_seconds", r.wallSeconds}};
+    list.push_back(j);
+  }
+  Json out;
+  out["height"] = request.height;
+  out["kappa"] = request.kappa;
+  out["draws"] = request.draws;
+  out["failed_draws"] = failed;
+  out["predictions"] = list;
+  return out;
+}
+
+double calibrateKappa(const FittedCurve& fit, double height, double rate, double measuredWidth,
+                      double trialKappa) {
+  continuum::SteadyProblem p = problemFor(fit, height, trialKappa);
+  p.rate = rate;
+  const auto trial = continuum::solveSteady(p);
+  if (!trial.banded || !(trial.interfaceWidth > 0) || !(measuredWidth > 0)) {
+    throw std::invalid_argument(fmt::format(
+        "kappa calibration at rate {}: the prediction does not band or the measured width {} is "
+        "not positive; give continuum.kappa",
+        rate, measuredWidth));
+  }
+  return trialKappa * std::pow(measuredWidth / trial.interfaceWidth, 2);
+}
+
+Json compareRuns(const Json& prediction, const Json& band) {
+  Json rows = Json::array();
+  for (const auto& m : band["points"]) {
+    const double rate = m["rate"].get<double>();
+    const Json* p = findByRate(prediction["predictions"], rate);
+    if (p == nullptr) continue;
+    const Json& mb = m["band"];
+    const bool measuredBanded = mb["banded"].get<bool>();
+    Json row;
+    row["rate"] = rate;
+    row["predicted_banded"] = (*p)["banded"];
+    row["measured_banded"] = measuredBanded;
+    row["predicted_fraction"] = (*p)["fraction_high"];
+    // an unbanded measured profile is homogeneous flow: fluid fraction 1 above the window
+    row["measured_fraction"] = measuredBanded ? mb["fluid_fraction"] : meanSem(NAN, NAN);
+    row["predicted_stress"] = (*p)["selected_stress"];
+    row["measured_stress"] = m["stress_xy"];
+    row["predicted_width"] = (*p)["interface_width"];
+    row["measured_width"] = measuredBanded ? mb["interface_width"] : meanSem(NAN, NAN);
+    const double df = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction"]);
+    row["fraction_difference"] = std::isfinite(df) ? Json(df) : Json(nullptr);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const char* defaultPipelineScene() {
+  return R"(# rheoband default pipeline: weakly attractive disks at phi = 0.70 (docs/pipeline.md).
+# u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5.
+[system]
+n = 1000
+phi = 0.70
+u = 0.05
+damping = 0.5
+seed = 1
+
+[integrator]
+dt = 0.05
+
+[shear]
+rates = [3e-4, 6e-4, 1e-3, 2e-3, 4e-3, 1e-2, 3e-2]
+transient_strain = 1.0
+measure_strain = 4.0
+
+[band]
+n = 4000
+rates = [6e-4, 1.2e-3]
+transient_strain = 1.0
+measure_strain = 6.0
+)";
+}
+
+Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const fs::path out(outDir);
+  fs::create_directories(out);
+  Json summary;
+  summary["command"] = "pipeline";
+
+  // 1. small-N flow curve
+  std::fprintf(stderr, "pipeline: 1/5 flow curve\n");
+  const Json flow = runFlowCurve(scene, (out / "flowcurve").string(), fresh);
+  // 2. constitutive fit; the banding prediction needs an unstable window
+  std::fprintf(stderr, "pipeline: 2/5 fit\n");
+  FitOptions fitOptions = fitOptionsFromScene(scene);
+  fitOptions.requireWindow = true;
+  const FitReport report = runFit((out / "flowcurve").string(), (out / "fit").string(), fitOptions);
+  const auto curve = loadFittedCurve((out / "fit" / "flow_curve.json").string());
+  // 3. large-system height and the rates to compare
+  const ParticleScene ps = readParticleScene(scene, true);
+  particle::SystemParams large = ps.system;
+  large.n = scene.integer("band.n", ps.system.n, closed(2, 2e8));
+  const double height = particle::boxLength(large);
+  std::vector<double> rates = scene.realList("band.rates", above(0.0));
+  if (rates.empty()) throw std::invalid_argument("pipeline needs scene key band.rates (a list)");
+  // 4. large runs with band analysis
+  std::fprintf(stderr, "pipeline: 3/5 large runs (N = %lld)\n", large.n);
+  const Json band = runBand(scene, (out / "band").string(), fresh);
+  // 5. prediction; kappa given, or calibrated on the measured interface at the first rate
+  std::fprintf(stderr, "pipeline: 4/5 continuum prediction\n");
+  PredictionRequest request{height, rates, 0.0,
+                            static_cast<int>(scene.integer("predict.draws", 20, closed(0, 10000))),
+                            static_cast<std::uint64_t>(scene.integer("predict.seed", 7, closed(0, 9e15)))};
+  std::string kappaSource;
+  std::vector<double> calibrationRates;
+  if (scene.has("continuum.kappa")) {
+    request.kappa = scene.real("continuum.kappa", above(0.0));
+    kappaSource = "given (continuum.kappa)";
+  } else {
+    const Json& first = band["points"].front();
+    const double w = meanOf(first["band"]["interface_width"]);
+    if (!first["band"]["banded"].get<bool>() || !(w > 0)) {
+      throw std::invalid_argument(fmt::format(
+          "pipeline: the large run at rate {} did not band, so kappa cannot be calibrated; give "
+          "continuum.kappa",
+          first["rate"].get<double>()));
+    }
+    request.kappa = calibrateKappa(*curve, height, first["rate"].get<double>(), w, 1.0);
+    kappaSource = fmt::format("calibrated on the measured interface width {:.4g} at rate {:.4g}", w,
+                              first["rate"].get<double>());
+    calibrationRates.push_back(first["rate"].get<double>());
+  }
+  Json prediction = predictBands(*curve, request);
+  prediction["kappa_source"] = kappaSource;
+  prediction["calibration_rates"] = calibrationRates;
+  prediction["flow_curve"] = {{"model", curve->model()}, {"parameters", curve->parameterMap()}};
+  writeJsonFile((out / "predict").string(), prediction);
+  // 6. comparison
+  std::fprintf(stderr, "pipeline: 5/5 comparison\n");
+  Json comparison = compareRuns(prediction, band);
+  for (auto& row : comparison) {
+    const double rate = row["rate"].get<double>();
+    bool calibrated = false;
+    for (double c : calibrationRates) calibrated = calibrated || std::abs(c - rate) < 1e-12 * rate;
+    row["width_is_prediction"] = !calibrated;
+  }
+  const double smallCpu = flow["cpu_seconds"].get<double>();
+  const double largeCpu = band["cpu_seconds"].get<double>();
+  summary["comparison"] = comparison;
+  summary["kappa"] = request.kappa;
+  summary["kappa_source"] = kappaSource;
+  summary["fit_best"] = report.best;
+  summary["fit_model_used"] = curve->model();
+  summary["height"] = height;
+  summary["cpu_seconds"] = {{"flow_curve", smallCpu}, {"large_runs", largeCpu},
+                            {"ratio", smallCpu / largeCpu}};
+  summary["wall_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
+  summary["scene"] = scene.toToml();
+  writeJsonFile((out / "compare").string(), Json{{"comparison", comparison}});
+  writeJsonFile(out.string(), summary);
+  // figures (optional: Debian's python3 with matplotlib and h5py)
+  const fs::path script = fs::path(RHEOBAND_SOURCE_DIR) / "examples" / "plot_pipeline.py";
+  if (fs::exists("/usr/bin/python3") && fs::exists(script)) {
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null 2>&1", script.string(), out.string());
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "pipeline: figures failed (%s)\n", cmd.c_str());
+  }
+  return summary;
+}
+
+}  // namespace rheoband::coupling
