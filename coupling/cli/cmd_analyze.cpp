@@ -3,6 +3,7 @@
 // LAMMPS runs get the same analysis without rerunning anything.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <hdf5.h>
 
 #include "coupling/cli/common.hpp"
 #include "coupling/summary.hpp"
@@ -66,6 +68,44 @@ Json fitJson(const p::TanhPairFit& f) {
   j["dof"] = f.dof;
   return j;
 }
+
+// DIR/analyze.h5: the arrays of the summary as datasets, one group per observable.
+class H5Out {
+ public:
+  explicit H5Out(const std::string& path) : path_(path), tmp_(path + ".tmp") {
+    file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file_ < 0) throw std::runtime_error("cannot create " + tmp_);
+  }
+  ~H5Out() {
+    if (file_ >= 0) H5Fclose(file_);
+  }
+  H5Out(const H5Out&) = delete;
+  H5Out& operator=(const H5Out&) = delete;
+  void put(const std::string& group, const std::string& name, const std::vector<double>& v) {
+    if (H5Lexists(file_, group.c_str(), H5P_DEFAULT) <= 0) {
+      const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      H5Gclose(g);
+    }
+    const hsize_t n = v.size();
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const std::string where = group + "/" + name;
+    const hid_t set = H5Dcreate2(file_, where.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t status = H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(set);
+    H5Sclose(space);
+    if (set < 0 || status < 0) throw std::runtime_error("cannot write " + where + " to " + tmp_);
+  }
+  void close() {  // written through a temporary file and a rename, like summary.json
+    H5Fclose(file_);
+    file_ = -1;
+    std::filesystem::rename(tmp_, path_);
+  }
+
+ private:
+  std::string path_, tmp_;
+  hid_t file_ = -1;
+};
 
 int run(const AnalyzeOptions& o) {
   const bool isGsd = o.trajectory.size() >= 4 && o.trajectory.substr(o.trajectory.size() - 4) == ".gsd";
@@ -156,10 +196,11 @@ int run(const AnalyzeOptions& o) {
   }
   summary["profiles"] = jp;
 
+  p::BandResult br;
   if (haveRate) {
     p::BandAnalysis bands;
     bands.addWindows(pr, length);
-    const auto br = bands.result();
+    br = bands.result();
     Json jb = fitJson(br.centredFit);
     jb["banded_fraction"] = br.bandedFraction;
     jb["centred_y"] = array(br.centredY);
@@ -170,8 +211,8 @@ int run(const AnalyzeOptions& o) {
   } else {
     summary["bands"] = "skipped: give --rate (the imposed shear rate) for local-rate profiles and bands";
   }
+  const auto d = dynamics.result();
   if (canUnwrap) {
-    const auto d = dynamics.result();
     Json jd;
     jd["streaming_zero_y"] = nao.streamingZeroY;
     jd["lag"] = array(d.lag);
@@ -187,6 +228,36 @@ int run(const AnalyzeOptions& o) {
     summary["non_affine"] =
         "skipped: needs --rate, at least 3 frames and unwrappable positions (ix iy or xu yu columns)";
   }
+  std::filesystem::create_directories(o.out);
+  H5Out h5((std::filesystem::path(o.out) / "analyze.h5").string());
+  h5.put("structure_factor", "q", s.q);
+  h5.put("structure_factor", "S", s.S);
+  h5.put("structure_factor", "S_sem", s.SSem);
+  h5.put("structure_factor", "S00", s.S00);
+  h5.put("structure_factor", "S11", s.S11);
+  h5.put("structure_factor", "S01", s.S01);
+  h5.put("profiles", "y", pr.y);
+  h5.put("profiles", "vx", pr.vx);
+  h5.put("profiles", "vx_sem", pr.vxSem);
+  h5.put("profiles", "density", pr.density);
+  h5.put("profiles", "area_fraction", pr.areaFraction);
+  if (haveRate) {
+    h5.put("profiles", "local_rate", pr.localRate);
+    h5.put("profiles", "local_rate_sem", pr.localRateSem);
+    h5.put("bands", "time", br.time);
+    h5.put("bands", "centre", br.centre);
+    h5.put("bands", "centre_sem", br.centreSem);
+    h5.put("bands", "centred_y", br.centredY);
+    h5.put("bands", "centred_local_rate", br.centredRate);
+  }
+  if (canUnwrap) {
+    h5.put("non_affine", "lag", d.lag);
+    h5.put("non_affine", "msd_x", d.msdX);
+    h5.put("non_affine", "msd_y", d.msdY);
+    h5.put("non_affine", "origins", d.origins);
+  }
+  h5.close();
+  summary["files"] = {"analyze.h5"};
   coupling::writeJsonFile(o.out, summary);
   std::printf("analyze: %zu frame(s), N = %zu, L = %.6g; S* = %.4g at q* = %.4g; summary in %s/summary.json\n",
               frames.size(), frames.front().state.size(), length, s.peakS, s.peakQ, o.out.c_str());

@@ -34,6 +34,12 @@ assert len(rate) == 12
 # the local rates integrate to the imposed rate (the Lees-Edwards jump closes the profile)
 assert abs(sum(rate) / len(rate) - 1e-3) < 1e-12, "mean local rate"
 assert isinstance(s["bands"], dict) and "fraction_high" in s["bands"]
+# analyze.h5 holds the same arrays
+import h5py
+with h5py.File(os.path.join(out1, "analyze.h5"), "r") as h5:
+    assert list(h5["structure_factor/S"][:]) == sf["S"], "analyze.h5 S"
+    assert len(h5["profiles/local_rate"][:]) == 12
+    assert len(h5["bands/centre"][:]) == 1
 
 # The GSD written on the way gives the same S(q) (positions in single precision).
 r = run(gsd, "--out", out2)
