@@ -15,7 +15,7 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
   if (!valid_ || refX_.size() != s.size()) return true;
   const std::size_t n = s.size();
   double maxD2 = 0.0;
-#pragma omp parallel for reduction(max : maxD2) schedule(static)
+#pragma omp parallel for reduction(max : maxD2) schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = s.x[i] + s.unwrapX[i] - refX_[i];
     const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
@@ -87,7 +87,7 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   while (overflow) {
     overflow = false;
     neighbors_.resize(n * stride_);
-#pragma omp parallel for schedule(static) reduction(|| : overflow)
+#pragma omp parallel for schedule(static) reduction(|| : overflow) num_threads(engineThreads(n))
     for (std::size_t i = 0; i < n; ++i) {
       const double xi = s.x[i], yi = s.y[i], di = s.diameter[i];
       const int cell = cellOf_[i];

@@ -14,6 +14,7 @@
 
 #include "particle/box.hpp"
 #include "particle/state.hpp"
+#include "particle/threads.hpp"
 
 namespace rheoband::particle {
 

@@ -64,7 +64,7 @@ long long computePairForces(const Potential& potential, const ForceParams& fp, P
   const double* __restrict pvy = s.vy.data();
   const std::uint8_t* __restrict species = s.species.data();
   long long broken = -1;
-#pragma omp parallel for schedule(static) reduction(max : broken)
+#pragma omp parallel for schedule(static) reduction(max : broken) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = px[i], yi = py[i], vxi = pvx[i], vyi = pvy[i];
     const int si = species[i];

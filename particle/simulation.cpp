@@ -85,7 +85,7 @@ void Simulation::driftAndRemap() {
   const double jump = rate_ * length;
   auto& s = state_;
   bool escaped = false;
-#pragma omp parallel for schedule(static) reduction(|| : escaped)
+#pragma omp parallel for schedule(static) reduction(|| : escaped) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     s.vx[i] += half * s.fx[i];
     s.vy[i] += half * s.fy[i];
@@ -133,7 +133,7 @@ void Simulation::kick() {
   const double half = 0.5 * integrator_.dt;
   auto& s = state_;
   bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad)
+#pragma omp parallel for schedule(static) reduction(|| : bad) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     s.vx[i] += half * s.fx[i];
     s.vy[i] += half * s.fy[i];

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "particle/shear_run.hpp"
+#include "particle/threads.hpp"
 
 using namespace rheoband::particle;
 
@@ -52,10 +53,12 @@ void expectIdentical(const ShearRunResult& a, const ShearRunResult& b) {
 
 TEST(Reproducibility, OneAndTwoThreadsGiveIdenticalRuns) {
   IntegratorParams ip;
+  threadGrain() = 1;  // thread even this small system
   omp_set_num_threads(1);
   const auto one = runShear(system(), ip, options());
   omp_set_num_threads(2);
   const auto two = runShear(system(), ip, options());
+  threadGrain() = 8192;
   expectIdentical(one, two);
 }
 
