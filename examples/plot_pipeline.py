@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""Figures of a `rheoband pipeline` output directory OUT:
+
+  OUT/flow_curve.png      the small-N flow curve with error bars and the fits (plot_flowcurve.py)
+  OUT/band_profiles.png   predicted and measured local-rate profiles, one panel per rate
+  OUT/fraction_vs_rate.png  fluid fraction against applied rate: measured points, the
+                          continuum prediction and the lever-rule line
+
+    /usr/bin/python3 examples/plot_pipeline.py OUT
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def value(j):
+    if isinstance(j, dict) and isinstance(j.get("mean"), (int, float)):
+        sem = j.get("sem")
+        return j["mean"], (sem if isinstance(sem, (int, float)) else 0.0)
+    return math.nan, 0.0
+
+
+def main():
+    out = sys.argv[1]
+    here = os.path.dirname(os.path.abspath(__file__))
+    subprocess.run([sys.executable, os.path.join(here, "plot_flowcurve.py"), os.path.join(out, "flowcurve"),
+                    os.path.join(out, "fit"), "--out", os.path.join(out, "flow_curve.png")], check=False)
+    pred = load(os.path.join(out, "predict", "summary.json"))
+    band = load(os.path.join(out, "band", "summary.json"))
+    summary = load(os.path.join(out, "summary.json"))
+    height = band["height"]
+
+    points = band["points"]
+    fig, axes = plt.subplots(1, len(points), figsize=(4.2 * len(points), 3.4), squeeze=False)
+    for ax, m in zip(axes[0], points):
+        rate = m["rate"]
+        p = next((q for q in pred["predictions"] if abs(q["rate"] - rate) <= 1e-9 * rate), None)
+        prof = m["profile"]
+        ax.errorbar(prof["y"], prof["local_rate"], yerr=prof["local_rate_sem"], fmt="o", ms=3,
+                    label="measured (centred)")
+        if p is not None and p["profile"]["y"]:
+            y, g = p["profile"]["y"], p["profile"]["g"]
+            # the continuum profile has its fast band at L/2 like the centred measurement
+            ax.plot(y, g, "-", label="continuum")
+        ax.axhline(rate, color="grey", lw=0.8, ls=":")
+        ax.set_title(f"applied rate {rate:.3g}")
+        ax.set_xlabel("y")
+        ax.set_xlim(0, height)
+    axes[0][0].set_ylabel("local shear rate")
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "band_profiles.png"), dpi=120)
+
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    rows = summary["comparison"]
+    r = [row["rate"] for row in rows]
+    mf = [value(row["measured_fraction"]) for row in rows]
+    pf = [value(row["predicted_fraction"]) for row in rows]
+    ax.errorbar(r, [v for v, _ in mf], yerr=[e for _, e in mf], fmt="o", label="measured (large N)")
+    ax.errorbar(r, [v for v, _ in pf], yerr=[e for _, e in pf], fmt="s", mfc="none", label="continuum")
+    lows = [value(q["rate_low"])[0] for q in pred["predictions"] if q["banded"]]
+    highs = [value(q["rate_high"])[0] for q in pred["predictions"] if q["banded"]]
+    if lows and highs:
+        lo, hi = sum(lows) / len(lows), sum(highs) / len(highs)
+        xs = [lo + (hi - lo) * k / 50 for k in range(51)]
+        ax.plot(xs, [(x - lo) / (hi - lo) for x in xs], "-", color="grey", label="lever rule")
+    ax.set_xlabel("applied rate")
+    ax.set_ylabel("fluid fraction")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fraction_vs_rate.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()
