@@ -1,6 +1,7 @@
 // Steady banded states against closed forms (research note 2) and independent constructions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -239,3 +240,4 @@ TEST(SteadyInput, BadInputIsAOneLineError) {
 
 }  // namespace
 }  // namespace rheoband::continuum
+
