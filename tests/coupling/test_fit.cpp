@@ -3,6 +3,7 @@
 // the unstable window against analytic roots of sigma' = 0, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -301,6 +302,28 @@ TEST(Fit, ConfidenceIntervalsHaveNominalCoverage) {
       }
     }
   }
+}
+
+TEST(Fit, PointOrderDoesNotMatterAndSemsAreFloored) {
+  const auto c = cases()[4];
+  const auto& m = rc::flowModel(c.model);
+  Gauss noise(21);
+  auto pts = synthetic(m, vec(c.theta), logRates(1e-4, 1e-1, 13), 0.02, &noise);
+  const auto a = rc::fitModel(m, pts, noWindowOptions(), false);
+  std::reverse(pts.begin(), pts.end());
+  std::swap(pts[2], pts[7]);
+  const auto b = rc::fitModel(m, pts, noWindowOptions(), false);
+  EXPECT_NEAR(b.chi2, a.chi2, 1e-9 * a.chi2);
+  for (Eigen::Index j = 0; j < a.parameters.size(); ++j)
+    EXPECT_NEAR(b.parameters(j), a.parameters(j), 1e-6 * std::sqrt(a.covariance(j, j)));
+  // s_i = max(sem_i, f max(|sigma_i|, 1e-9 max|sigma|)).
+  std::vector<rc::FlowPoint> q = {{1e-3, 2.0, 0.0}, {2e-3, -4.0, 1e-2}, {3e-3, 0.0, 0.0},
+                                  {4e-3, 1.0, 5e-3}};
+  const VectorXd s = rc::flooredSem(q, 1e-3);
+  EXPECT_EQ(s(0), 2e-3);
+  EXPECT_EQ(s(1), 1e-2);
+  EXPECT_EQ(s(2), 1e-3 * 4e-9);
+  EXPECT_EQ(s(3), 5e-3);
 }
 
 TEST(Fit, ScaledCovarianceIsReducedChi2TimesUnscaled) {
