@@ -113,7 +113,7 @@ int run(const AnalyzeOptions& o) {
                             : p::readLammpsDump(o.trajectory, {o.every, 0});
   const double length = frames.front().box.length();
   for (const auto& f : frames)
-    if (f.box.length() != length || f.state.size() != frames.front().state.size())
+    if (std::abs(f.box.length() - length) > 1e-12 * length || f.state.size() != frames.front().state.size())
       throw std::invalid_argument(fmt::format(
           "analyze trajectory '{}': box or particle count changes at timestep {}; need one system",
           o.trajectory, f.timestep));

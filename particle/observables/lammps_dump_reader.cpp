@@ -80,7 +80,9 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
     const double lx = hi[0] - lo[0], ly = hi[1] - lo[1];
     if (!(lx > 0.0) || std::abs(lx - ly) > 1e-9 * lx)
       fail(path, r.line, fmt::format("box Lx = {} and Ly = {} differ; the Lees-Edwards cell must be square", lx, ly));
-    const double length = lx;
+    // Ly comes straight from the y bounds; Lx passes through the tilt arithmetic and picks up
+    // rounding that would differ from frame to frame.
+    const double length = ly;
     f.tiltXy = xy;
     f.box = LeesEdwardsBox(length);
     f.box.setStrain(xy / length);
