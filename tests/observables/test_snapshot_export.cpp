@@ -121,6 +121,28 @@ TEST(LammpsDump, WrittenFramesReadBackAsTheSamePeriodicConfiguration) {
   }
 }
 
+TEST(LammpsDump, EveryFrameOfATiltedRunHasExactlyTheSameBoxLength) {
+  // Bounds as LAMMPS wrote them in two frames of one run (the anchor in.shear, N = 400): Lx
+  // recovered through the tilt arithmetic differs in the last bit between them, and the
+  // observables refuse a box that changes. The reader takes L from the y bounds.
+  const std::string path = tempPath("tilts.dump");
+  {
+    std::ofstream out(path);
+    for (const char* x : {"0.0000000000000000e+00 2.8929574537423079e+01 4.8215957562371798e+00",
+                          "0.0000000000000000e+00 3.2304691566789103e+01 8.1967127856032072e+00"}) {
+      out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz pp pp pp\n" << x
+          << "\n0.0000000000000000e+00 2.4107978781185899e+01 0.0000000000000000e+00\n"
+             "-5.0000000000000000e-01 5.0000000000000000e-01 0.0000000000000000e+00\n"
+             "ITEM: ATOMS id type x y radius\n1 1 3.0 4.0 0.5\n";
+    }
+  }
+  const auto frames = readLammpsDump(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].box.length(), frames[1].box.length());
+  EXPECT_EQ(frames[0].box.length(), 2.4107978781185899e+01);
+}
+
 TEST(LammpsDump, RejectsNonSquareBoxesAndUnknownTypes) {
   const std::string path = tempPath("bad.dump");
   {
