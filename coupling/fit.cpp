@@ -444,14 +444,29 @@ VectorXd flooredSem(const std::vector<FlowPoint>& points, double semFloorRelativ
   return s;
 }
 
+namespace {
+// Replicates at one rate (several seeds) do not constrain the shape: count distinct rates.
+int distinctRates(const std::vector<FlowPoint>& points) {
+  std::vector<double> r;
+  for (const auto& p : points) r.push_back(p.rate);
+  std::sort(r.begin(), r.end());
+  return static_cast<int>(std::unique(r.begin(), r.end()) - r.begin());
+}
+void checkEnoughRates(const FlowModel& model, const std::vector<FlowPoint>& points) {
+  const int k = model.parameterCount();
+  const int d = distinctRates(points);
+  if (d < k + 1)
+    throw std::invalid_argument(fmt::format(
+        "{} distinct rates are too few: model {} has {} parameters and needs at least {} rates",
+        d, model.name(), k, k + 1));
+}
+}  // namespace
+
 ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
                   const FitOptions& options, bool withWindow) {
   const int k = model.parameterCount();
   const int n = static_cast<int>(points.size());
-  if (n < k + 1)
-    throw std::invalid_argument(fmt::format(
-        "{} rates are too few: model {} has {} parameters and needs at least {} rates", n,
-        model.name(), k, k + 1));
+  checkEnoughRates(model, points);
   const VectorXd sigma = flooredSem(points, options.semFloorRelative);
 
   // Multi-start: rank all deterministic guesses by chi2, run LM from the best few.
@@ -569,13 +584,7 @@ FitReport fitFlowCurve(const std::vector<FlowPoint>& points, const FitOptions& o
   report.windowSearchLow = gMin / options.windowExtrapolation;
   report.windowSearchHigh = gMax * options.windowExtrapolation;
   // Check every model's point count first so that the error names the data, not a half-done fit.
-  for (const auto& name : options.models) {
-    const auto& m = flowModel(name);
-    if (static_cast<int>(points.size()) < m.parameterCount() + 1)
-      throw std::invalid_argument(fmt::format(
-          "{} rates are too few: model {} has {} parameters and needs at least {} rates",
-          points.size(), name, m.parameterCount(), m.parameterCount() + 1));
-  }
+  for (const auto& name : options.models) checkEnoughRates(flowModel(name), points);
   for (const auto& name : options.models) report.fits.push_back(fitModel(flowModel(name), points, options));
 
   bool allAicc = true;

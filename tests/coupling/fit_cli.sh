@@ -58,7 +58,7 @@ json.dump({"points": pts}, open(w + "/flat/summary.json", "w"))
 PY
 expect "is missing or unreadable" "$work/nothing"
 expect "is not valid JSON" "$work/corrupt"
-expect "5 rates are too few: model attractive_bagnold has 5 parameters and needs at least 6" "$work/few"
+expect "5 distinct rates are too few: model attractive_bagnold has 5 parameters and needs at least 6" "$work/few"
 expect "points[4].stress_xy.mean = null is not a finite number" "$work/nan"
 expect "has no unstable window" "$work/flat" --set fit.require_window=true fit.draws=50
 expect "scene key fit.modls is unknown" "$work/fc" --set fit.modls=bagnold

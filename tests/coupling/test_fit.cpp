@@ -525,9 +525,14 @@ TEST(FitBadInput, TooFewRatesForAModel) {
   const auto& m = rc::flowModel("attractive_bagnold");
   const auto pts = synthetic(m, vec(cases()[3].theta), logRates(1e-4, 1e-1, 5), 0.02, nullptr);
   const std::string e = errorOf([&] { rc::fitFlowCurve(pts, rc::FitOptions{}); });
-  EXPECT_NE(e.find("5 rates are too few: model attractive_bagnold has 5 parameters and needs at least 6"),
+  EXPECT_NE(e.find("5 distinct rates are too few: model attractive_bagnold has 5 parameters and needs at least 6"),
             std::string::npos)
       << e;
+  // Replicates at the same rates do not count as rates.
+  auto doubled = pts;
+  for (const auto& p : pts) doubled.push_back({p.rate, p.stress * 1.01, p.sem});
+  const std::string e2 = errorOf([&] { rc::fitFlowCurve(doubled, rc::FitOptions{}); });
+  EXPECT_NE(e2.find("5 distinct rates are too few"), std::string::npos) << e2;
   // The same points are enough for the three-parameter form alone.
   rc::FitOptions o;
   o.models = {"herschel_bulkley"};
