@@ -531,6 +531,23 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
       r.interfaces.push_back(pair * 2.0 * halfPeriod + halfPeriod + a.interface);
     }
   }
+  if (!r.converged) {
+    // No steady state found: report the homogeneous flow (always a steady solution), not the
+    // failed iterate; the message says what happened.
+    SteadyResult flat = homogeneous(p, r.message);
+    flat.converged = false;
+    flat.construction = r.construction;
+    flat.warnings = r.warnings;
+    flat.residual = r.residual;
+    flat.cells = r.cells;
+    flat.newtonIterations = r.newtonIterations;
+    flat.functionEvaluations = r.functionEvaluations;
+    flat.jacobianEvaluations = r.jacobianEvaluations;
+    flat.relaxationSteps = r.relaxationSteps;
+    flat.solverFlag = r.solverFlag;
+    flat.fractionHigh = flat.fractionHighLever = r.fractionHigh;
+    r = std::move(flat);
+  }
   r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -75,19 +75,28 @@ TEST(HardCases, RatesTowardsTheBinodalEndWithAClearMessage) {
   p.gradient.kappa0 = 1e-2;
   p.height = 10.0;
   const std::vector<double> rates = {2.0, 2.5, 2.8, 2.9, 2.95, 2.98, 2.995, 3.2};
-  const auto results = solveSteadySweep(p, rates);
+  for (double clustering : {0.0, 10.0}) {
+  SCOPED_TRACE(clustering);
+  SteadyOptions o;
+  o.clustering = clustering;
+  // The clustered grid is coarse far from the interface (h = 11 h_min): resolve it finely
+  // enough that its stress error stays below the 1e-12 slack of the monotonicity check.
+  o.cellsPerWidth = clustering > 0.0 ? 48.0 : 12.0;
+  const auto results = solveSteadySweep(p, rates, o);
   ASSERT_EQ(results.size(), rates.size());
   bool ended = false;
-  double shift = 0.0;
+  double shift = 0.0, spread = 0.0;
   for (std::size_t i = 0; i < rates.size(); ++i) {
     const auto& r = results[i];
     EXPECT_DOUBLE_EQ(r.rate, rates[i]);
     if (r.banded) {
       EXPECT_FALSE(ended) << "banded again after the branch ended, rate " << rates[i];
-      EXPECT_LT(r.residual, 1e-9);
+      EXPECT_TRUE(r.converged);
       // The thinning minority band lowers the stress (its interfaces attract), more and more as
       // the rate approaches the binodal, but never below the spinodal stress 1 - 2/(3 sqrt 3).
-      EXPECT_GE(1.0 - r.selectedStress, shift - 1e-12) << rates[i];
+      // Slack: the spread of the cell stresses, the uncertainty of each selected stress.
+      EXPECT_GE(1.0 - r.selectedStress, shift - r.stressSpread - spread) << rates[i];
+      spread = r.stressSpread;
       EXPECT_GT(r.selectedStress, 1.0 - 2.0 / (3.0 * std::sqrt(3.0)));
       shift = 1.0 - r.selectedStress;
       EXPECT_NEAR(r.fractionHigh, (rates[i] - 1.0) / 2.0, 0.01) << rates[i];
@@ -101,6 +110,7 @@ TEST(HardCases, RatesTowardsTheBinodalEndWithAClearMessage) {
   EXPECT_TRUE(results[0].banded && results[1].banded && results[2].banded && results[3].banded);
   EXPECT_FALSE(results.back().banded);  // above the binodal
   EXPECT_NE(results.back().message.find("outside the binodal"), std::string::npos);
+  }
 }
 
 TEST(HardCases, VeryDeepMinimumMatchesTheEqualAreaRoot) {
