@@ -1,5 +1,8 @@
 #include "coupling/fit.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,9 +11,6 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 namespace rheoband::coupling {
 namespace {
@@ -259,15 +259,16 @@ std::optional<WindowEstimate> estimateWindow(const FlowModel& model, const Vecto
   std::vector<double> highs;
   const auto samples = resampleParameters(model, theta, cov, draws, seed);
   for (const auto& s : samples) {
-    const auto win = findUnstableWindow([&](double g) { return model.slope(g, s); }, lo, hi,
-                                        kGrid, dataLo, dataHi);
+    const auto win = findUnstableWindow([&](double g) { return model.slope(g, s); }, lo, hi, kGrid,
+                                        dataLo, dataHi);
     if (!win) continue;
     lows.push_back(win->low);
     highs.push_back(win->high);
   }
   w.draws = static_cast<int>(samples.size());
   w.fractionWithWindow =
-      samples.empty() ? kNaN : static_cast<double>(lows.size()) / static_cast<double>(samples.size());
+      samples.empty() ? kNaN
+                      : static_cast<double>(lows.size()) / static_cast<double>(samples.size());
   meanStd(lows, w.resampledLowMean, w.lowSem);
   meanStd(highs, w.resampledHighMean, w.highSem);
   const double qs[3] = {0.15865525393145707, 0.5, 0.8413447460685429};
@@ -278,7 +279,9 @@ std::optional<WindowEstimate> estimateWindow(const FlowModel& model, const Vecto
   return w;
 }
 
-Json number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+Json number(double x) {
+  return std::isfinite(x) ? Json(x) : Json(nullptr);
+}
 
 Json matrixJson(const MatrixXd& m) {
   Json rows = Json::array();
@@ -329,7 +332,9 @@ double bisectRoot(const std::function<double(double)>& f, double a, double b) {
   return std::sqrt(a * b);
 }
 
-std::string describeInterval(double lo, double hi) { return fmt::format("[{:.6g}, {:.6g}]", lo, hi); }
+std::string describeInterval(double lo, double hi) {
+  return fmt::format("[{:.6g}, {:.6g}]", lo, hi);
+}
 
 }  // namespace
 
@@ -337,9 +342,9 @@ std::string describeInterval(double lo, double hi) { return fmt::format("[{:.6g}
 
 FitOptions fitOptionsFromScene(const Scene& scene) {
   // knownSceneKeys admits any fit.* key; the fit checks its own so that a typo is an error.
-  static const std::vector<std::string> kKeys = {"models", "sem_floor", "scale_covariance",
-                                                 "require_window", "draws", "seed", "starts",
-                                                 "window_extrapolation"};
+  static const std::vector<std::string> kKeys = {
+      "models", "sem_floor", "scale_covariance", "require_window",
+      "draws",  "seed",      "starts",           "window_extrapolation"};
   if (const auto* table = scene.table()["fit"].as_table()) {
     for (const auto& [key, value] : *table) {
       if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
@@ -360,15 +365,15 @@ FitOptions fitOptionsFromScene(const Scene& scene) {
       item = item.substr(b, e - b + 1);
       if (std::find(flowModelNames().begin(), flowModelNames().end(), item) ==
           flowModelNames().end())
-        throw std::invalid_argument(fmt::format(
-            "scene key fit.models = '{}' names the unknown model '{}'; allowed: {}", list, item,
-            fmt::join(flowModelNames(), ", ")));
+        throw std::invalid_argument(
+            fmt::format("scene key fit.models = '{}' names the unknown model '{}'; allowed: {}",
+                        list, item, fmt::join(flowModelNames(), ", ")));
       o.models.push_back(item);
     }
     if (o.models.empty())
       throw std::invalid_argument(fmt::format(
-          "scene key fit.models = '{}' names no model; allowed: a comma-separated list of {}",
-          list, fmt::join(flowModelNames(), ", ")));
+          "scene key fit.models = '{}' names no model; allowed: a comma-separated list of {}", list,
+          fmt::join(flowModelNames(), ", ")));
   }
   o.semFloorRelative = scene.real("fit.sem_floor", o.semFloorRelative, halfOpen(0.0, 1.0));
   o.scaleCovariance = scene.boolean("fit.scale_covariance", o.scaleCovariance);
@@ -432,8 +437,7 @@ VectorXd flooredSem(const std::vector<FlowPoint>& points, double semFloorRelativ
   for (const auto& p : points) sMax = std::max(sMax, std::abs(p.stress));
   VectorXd s(static_cast<Eigen::Index>(points.size()));
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const double floor =
-        semFloorRelative * std::max(std::abs(points[i].stress), 1e-9 * sMax);
+    const double floor = semFloorRelative * std::max(std::abs(points[i].stress), 1e-9 * sMax);
     s(static_cast<Eigen::Index>(i)) = std::max(points[i].sem, floor);
     if (!(s(static_cast<Eigen::Index>(i)) > 0.0))
       throw std::invalid_argument(fmt::format(
@@ -448,6 +452,7 @@ namespace {
 // Replicates at one rate (several seeds) do not constrain the shape: count distinct rates.
 int distinctRates(const std::vector<FlowPoint>& points) {
   std::vector<double> r;
+  r.reserve(points.size());
   for (const auto& p : points) r.push_back(p.rate);
   std::sort(r.begin(), r.end());
   return static_cast<int>(std::unique(r.begin(), r.end()) - r.begin());
@@ -457,8 +462,8 @@ void checkEnoughRates(const FlowModel& model, const std::vector<FlowPoint>& poin
   const int d = distinctRates(points);
   if (d < k + 1)
     throw std::invalid_argument(fmt::format(
-        "{} distinct rates are too few: model {} has {} parameters and needs at least {} rates",
-        d, model.name(), k, k + 1));
+        "{} distinct rates are too few: model {} has {} parameters and needs at least {} rates", d,
+        model.name(), k, k + 1));
 }
 }  // namespace
 
@@ -484,7 +489,8 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
     if (res.chi2 < best.chi2) best = res;
   }
   if (!std::isfinite(best.chi2))
-    throw std::runtime_error(fmt::format("fit of model {} did not reach a finite chi2", model.name()));
+    throw std::runtime_error(
+        fmt::format("fit of model {} did not reach a finite chi2", model.name()));
 
   ModelFit fit;
   fit.model = model.name();
@@ -537,7 +543,7 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
     }
     const MatrixXd js = jf * colScale.asDiagonal();
     Eigen::JacobiSVD<MatrixXd> svd(js, Eigen::ComputeThinV);
-    const VectorXd sv = svd.singularValues();
+    const VectorXd& sv = svd.singularValues();
     fit.conditionNumber = sv(kf - 1) > 0.0 ? sv(0) / sv(kf - 1) : kInf;
     MatrixXd covFree(kf, kf);
     if (sv(kf - 1) > 0.0) {
@@ -563,10 +569,9 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
       gMin = std::min(gMin, p.rate);
       gMax = std::max(gMax, p.rate);
     }
-    fit.window = estimateWindow(model, fit.parameters, fit.covariance,
-                                gMin / options.windowExtrapolation,
-                                gMax * options.windowExtrapolation, gMin, gMax, options.draws,
-                                options.seed);
+    fit.window =
+        estimateWindow(model, fit.parameters, fit.covariance, gMin / options.windowExtrapolation,
+                       gMax * options.windowExtrapolation, gMin, gMax, options.draws, options.seed);
   }
   return fit;
 }
@@ -585,7 +590,8 @@ FitReport fitFlowCurve(const std::vector<FlowPoint>& points, const FitOptions& o
   report.windowSearchHigh = gMax * options.windowExtrapolation;
   // Check every model's point count first so that the error names the data, not a half-done fit.
   for (const auto& name : options.models) checkEnoughRates(flowModel(name), points);
-  for (const auto& name : options.models) report.fits.push_back(fitModel(flowModel(name), points, options));
+  for (const auto& name : options.models)
+    report.fits.push_back(fitModel(flowModel(name), points, options));
 
   bool allAicc = true;
   for (const auto& f : report.fits) allAicc = allAicc && std::isfinite(f.aicc);
@@ -642,7 +648,8 @@ std::vector<FlowPoint> parseFlowCurve(const Json& summary, const std::string& or
       if (!v.is_number())
         fail(fmt::format("points[{}].{} = {} is not a finite number", i, key, v.dump()));
       const double x = v.get<double>();
-      if (!std::isfinite(x)) fail(fmt::format("points[{}].{} = {} is not a finite number", i, key, x));
+      if (!std::isfinite(x))
+        fail(fmt::format("points[{}].{} = {} is not a finite number", i, key, x));
       return x;
     };
     if (!p.is_object()) fail(fmt::format("points[{}] is not an object", i));
@@ -669,7 +676,8 @@ std::vector<FlowPoint> parseFlowCurve(const Json& summary, const std::string& or
 
 std::vector<FlowPoint> readFlowCurve(const std::string& path) {
   namespace fs = std::filesystem;
-  const std::string file = fs::is_directory(path) ? (fs::path(path) / "summary.json").string() : path;
+  const std::string file =
+      fs::is_directory(path) ? (fs::path(path) / "summary.json").string() : path;
   return parseFlowCurve(readJsonFile(file), file);
 }
 
@@ -761,9 +769,9 @@ Json fitSummaryJson(const FitReport& report, const FitOptions& options, const Js
     Json stresses = Json::array();
     constexpr int kCurvePoints = 200;
     for (int i = 0; i < kCurvePoints; ++i) {
-      const double g = report.windowSearchLow *
-                       std::pow(report.windowSearchHigh / report.windowSearchLow,
-                                static_cast<double>(i) / (kCurvePoints - 1));
+      const double g =
+          report.windowSearchLow * std::pow(report.windowSearchHigh / report.windowSearchLow,
+                                            static_cast<double>(i) / (kCurvePoints - 1));
       rates.push_back(g);
       stresses.push_back(number(form.stress(g, f.parameters)));
     }
@@ -823,7 +831,8 @@ FitReport runFit(const std::string& flowCurveDir, const std::string& outDir,
   }
   Json out = fitSummaryJson(report, options, summary["points"]);
   out["flow_curve"] = input.string();
-  const std::string chosen = report.bestNonMonotonic.empty() ? report.best : report.bestNonMonotonic;
+  const std::string chosen =
+      report.bestNonMonotonic.empty() ? report.best : report.bestNonMonotonic;
   const ModelFit* fit = nullptr;
   for (const auto& f : report.fits)
     if (f.model == chosen) fit = &f;
@@ -854,7 +863,9 @@ double FittedCurve::stress(double rate) const {
   return form_->stress(rate, parameters_);
 }
 
-double FittedCurve::slope(double rate) const { return form_->slope(std::abs(rate), parameters_); }
+double FittedCurve::slope(double rate) const {
+  return form_->slope(std::abs(rate), parameters_);
+}
 
 std::optional<UnstableWindow> FittedCurve::unstableWindow(double lo, double hi) const {
   return findUnstableWindow([this](double g) { return slope(g); }, lo, hi);
@@ -885,7 +896,8 @@ std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
   auto fail = [&](const std::string& what) {
     throw std::invalid_argument(fmt::format("fitted flow curve '{}': {}", file, what));
   };
-  if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) fail("has no string 'model'");
+  if (!j.is_object() || !j.contains("model") || !j["model"].is_string())
+    fail("has no string 'model'");
   const std::string model = j["model"].get<std::string>();
   const FlowModel* form = nullptr;
   try {
@@ -900,7 +912,8 @@ std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
   for (Eigen::Index i = 0; i < k; ++i) {
     const auto& name = names[static_cast<std::size_t>(i)];
     const Json& params = j["parameters"];
-    if (!params.contains(name)) fail(fmt::format("parameters.{} is missing (model {})", name, model));
+    if (!params.contains(name))
+      fail(fmt::format("parameters.{} is missing (model {})", name, model));
     const Json& v = params[name];
     if (!v.is_number() || !std::isfinite(v.get<double>()))
       fail(fmt::format("parameters.{} = {} is not a finite number", name, v.dump()));
@@ -916,7 +929,8 @@ std::unique_ptr<FittedCurve> loadFittedCurve(const std::string& path) {
   MatrixXd cov;
   if (j.contains("covariance") && j["covariance"].is_array()) {
     const Json& c = j["covariance"];
-    if (static_cast<Eigen::Index>(c.size()) != k) fail(fmt::format("covariance is not {}x{}", k, k));
+    if (static_cast<Eigen::Index>(c.size()) != k)
+      fail(fmt::format("covariance is not {}x{}", k, k));
     cov.resize(k, k);
     for (Eigen::Index r = 0; r < k; ++r) {
       const Json& row = c[static_cast<std::size_t>(r)];

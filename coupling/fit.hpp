@@ -3,6 +3,7 @@
 // curve, with covariances, goodness of fit, model comparison and the unstable window where
 // d sigma / d gdot < 0 (docs/fitting.md). `rheoband fit` is runFit; the continuum solver reads the
 // chosen curve back through loadFittedCurve.
+#include <Eigen/Dense>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -11,8 +12,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "coupling/fit_models.hpp"
 #include "coupling/scene.hpp"
@@ -29,7 +28,7 @@ struct FitOptions {
   bool requireWindow = false;    // fail unless the best non-monotonic model has a window
   int draws = 2000;              // parametric resamples for the window's uncertainty
   std::uint64_t seed = 20261214;
-  int starts = 5;                // Levenberg-Marquardt runs from the best initial guesses
+  int starts = 5;  // Levenberg-Marquardt runs from the best initial guesses
   // The window is searched in [min rate / f, max rate * f].
   double windowExtrapolation = 10.0;
 };
@@ -51,15 +50,14 @@ struct UnstableWindow {
 // [overlapLo, overlapHi] (the measured rates: a window wholly outside them is extrapolation),
 // located on a log grid of `gridPoints` and refined by bisection to relative precision ~1e-14.
 // Windows narrower than the grid spacing can be missed.
-std::optional<UnstableWindow> findUnstableWindow(const std::function<double(double)>& slope,
-                                                 double lo, double hi, int gridPoints = 400,
-                                                 double overlapLo = 0.0,
-                                                 double overlapHi = std::numeric_limits<double>::infinity());
+std::optional<UnstableWindow> findUnstableWindow(
+    const std::function<double(double)>& slope, double lo, double hi, int gridPoints = 400,
+    double overlapLo = 0.0, double overlapHi = std::numeric_limits<double>::infinity());
 
 // The window of the best-fit parameters with its spread over parametric resamples.
 struct WindowEstimate {
-  UnstableWindow best;          // at the best-fit parameters
-  double lowSem = 0.0;          // standard deviation of `low` over resamples that have a window
+  UnstableWindow best;  // at the best-fit parameters
+  double lowSem = 0.0;  // standard deviation of `low` over resamples that have a window
   double highSem = 0.0;
   double lowQuantiles[3] = {};  // 16 %, 50 %, 84 % over those resamples
   double highQuantiles[3] = {};

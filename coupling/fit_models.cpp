@@ -1,14 +1,14 @@
 #include "coupling/fit_models.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 namespace rheoband::coupling {
 namespace {
@@ -49,12 +49,15 @@ Scales scalesOf(const std::vector<FlowPoint>& data) {
 }
 
 // A positive parameter needs a positive start: a linear solution below the floor is lifted to it.
-double atLeast(double v, double floor) { return std::isfinite(v) && v > floor ? v : floor; }
+double atLeast(double v, double floor) {
+  return std::isfinite(v) && v > floor ? v : floor;
+}
 
 // Attraction times for the grid: 1/gdot for rates a little beyond the measured range.
 std::vector<double> tauGrid(const Scales& s) {
   std::vector<double> taus;
   const int count = 9;
+  taus.reserve(count);
   const double lo = std::log(s.gMin / 3.0);
   const double hi = std::log(s.gMax * 3.0);
   for (int i = 0; i < count; ++i) taus.push_back(std::exp(-(lo + (hi - lo) * i / (count - 1))));
@@ -88,8 +91,8 @@ class HerschelBulkley final : public FlowModel {
     const Scales s = scalesOf(data);
     std::vector<VectorXd> guesses;
     for (double n : {0.2, 0.35, 0.5, 0.75, 1.0, 1.5, 2.0}) {
-      const VectorXd c = linearFit(data, sigma, {[](double) { return 1.0; },
-                                                 [n](double g) { return std::pow(g, n); }});
+      const VectorXd c = linearFit(
+          data, sigma, {[](double) { return 1.0; }, [n](double g) { return std::pow(g, n); }});
       VectorXd t(3);
       t << c(0), atLeast(c(1), 1e-4 * s.sMax / std::pow(s.gMax, n)), n;
       guesses.push_back(t);
@@ -109,9 +112,7 @@ class Bagnold final : public FlowModel {
   std::vector<std::string> parameterNames() const override {
     return viscous_ ? std::vector<std::string>{"B", "eta"} : std::vector<std::string>{"B"};
   }
-  std::vector<bool> positive() const override {
-    return std::vector<bool>(viscous_ ? 2 : 1, false);
-  }
+  std::vector<bool> positive() const override { return std::vector<bool>(viscous_ ? 2 : 1, false); }
   bool nonMonotonicForm() const override { return false; }
   double stress(double g, const VectorXd& t) const override {
     return t(0) * g * g + (viscous_ ? t(1) * g : 0.0);
@@ -178,9 +179,7 @@ class Attractive : public FlowModel {
 class AttractiveBagnold final : public Attractive {
  public:
   std::string name() const override { return "attractive_bagnold"; }
-  std::string formula() const override {
-    return "sigma_a/(1 + (g*tau_a)^m) + eta*g + B*g^2";
-  }
+  std::string formula() const override { return "sigma_a/(1 + (g*tau_a)^m) + eta*g + B*g^2"; }
   std::vector<std::string> parameterNames() const override {
     return {"sigma_a", "tau_a", "m", "eta", "B"};
   }
@@ -190,10 +189,10 @@ class AttractiveBagnold final : public Attractive {
     std::vector<VectorXd> guesses;
     for (double tau : tauGrid(s)) {
       for (double m : {1.0, 2.0, 4.0}) {
-        const VectorXd c = linearFit(
-            data, sigma,
-            {[tau, m](double g) { return 1.0 / (1.0 + std::pow(g * tau, m)); },
-             [](double g) { return g; }, [](double g) { return g * g; }});
+        const VectorXd c =
+            linearFit(data, sigma,
+                      {[tau, m](double g) { return 1.0 / (1.0 + std::pow(g * tau, m)); },
+                       [](double g) { return g; }, [](double g) { return g * g; }});
         VectorXd t(5);
         t << atLeast(c(0), 1e-4 * s.sMax), tau, m, atLeast(c(1), 1e-4 * s.sMax / s.gMax),
             atLeast(c(2), 1e-4 * s.sMax / (s.gMax * s.gMax));
@@ -204,9 +203,7 @@ class AttractiveBagnold final : public Attractive {
   }
 
  protected:
-  double repulsive(double g, const VectorXd& t) const override {
-    return t(3) * g + t(4) * g * g;
-  }
+  double repulsive(double g, const VectorXd& t) const override { return t(3) * g + t(4) * g * g; }
   double repulsiveSlope(double g, const VectorXd& t) const override {
     return t(3) + 2.0 * t(4) * g;
   }
@@ -230,10 +227,10 @@ class AttractivePower final : public Attractive {
     for (double tau : tauGrid(s)) {
       for (double m : {1.0, 2.0, 4.0}) {
         for (double n : {0.5, 1.0, 2.0}) {
-          const VectorXd c = linearFit(
-              data, sigma,
-              {[tau, m](double g) { return 1.0 / (1.0 + std::pow(g * tau, m)); },
-               [n](double g) { return std::pow(g, n); }});
+          const VectorXd c =
+              linearFit(data, sigma,
+                        {[tau, m](double g) { return 1.0 / (1.0 + std::pow(g * tau, m)); },
+                         [n](double g) { return std::pow(g, n); }});
           VectorXd t(5);
           t << atLeast(c(0), 1e-4 * s.sMax), tau, m,
               atLeast(c(1), 1e-4 * s.sMax / std::pow(s.gMax, n)), n;
@@ -245,9 +242,7 @@ class AttractivePower final : public Attractive {
   }
 
  protected:
-  double repulsive(double g, const VectorXd& t) const override {
-    return t(3) * std::pow(g, t(4));
-  }
+  double repulsive(double g, const VectorXd& t) const override { return t(3) * std::pow(g, t(4)); }
   double repulsiveSlope(double g, const VectorXd& t) const override {
     return t(3) * t(4) * std::pow(g, t(4) - 1.0);
   }

@@ -3,12 +3,11 @@
 // value, its analytic slope d sigma / d gdot and its analytic gradient with respect to the
 // parameters, and deterministic initial guesses computed from the data for the multi-start fit.
 // The forms are evaluated for gdot > 0 only; FittedCurve extends them to gdot <= 0.
+#include <Eigen/Dense>
 #include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace rheoband::coupling {
 

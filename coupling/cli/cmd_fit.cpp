@@ -1,10 +1,10 @@
 // rheoband fit FLOWCURVE_DIR --out DIR: constitutive fits of a measured flow curve.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "coupling/cli/common.hpp"
 #include "coupling/fit.hpp"

@@ -3,6 +3,7 @@
 // the unstable window against analytic roots of sigma' = 0, and bad input.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,8 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "coupling/fit.hpp"
 
@@ -317,8 +316,8 @@ TEST(Fit, PointOrderDoesNotMatterAndSemsAreFloored) {
   for (Eigen::Index j = 0; j < a.parameters.size(); ++j)
     EXPECT_NEAR(b.parameters(j), a.parameters(j), 1e-6 * std::sqrt(a.covariance(j, j)));
   // s_i = max(sem_i, f max(|sigma_i|, 1e-9 max|sigma|)).
-  std::vector<rc::FlowPoint> q = {{1e-3, 2.0, 0.0}, {2e-3, -4.0, 1e-2}, {3e-3, 0.0, 0.0},
-                                  {4e-3, 1.0, 5e-3}};
+  std::vector<rc::FlowPoint> q = {
+      {1e-3, 2.0, 0.0}, {2e-3, -4.0, 1e-2}, {3e-3, 0.0, 0.0}, {4e-3, 1.0, 5e-3}};
   const VectorXd s = rc::flooredSem(q, 1e-3);
   EXPECT_EQ(s(0), 2e-3);
   EXPECT_EQ(s(1), 1e-2);
@@ -351,7 +350,9 @@ TEST(Window, CubicSlopeRootsAreExact) {
   EXPECT_FALSE(w->highOpen);
   EXPECT_FALSE(rc::findUnstableWindow([](double g) { return g; }, 1e-4, 1e-1).has_value());
   // Only windows that overlap the measured rates count; among those the widest is reported.
-  const auto twoWindows = [](double g) { return (g - 2e-4) * (g - 3e-4) * (g - 1e-2) * (g - 5e-2); };
+  const auto twoWindows = [](double g) {
+    return (g - 2e-4) * (g - 3e-4) * (g - 1e-2) * (g - 5e-2);
+  };
   const auto wide = rc::findUnstableWindow(twoWindows, 1e-5, 1.0);
   ASSERT_TRUE(wide.has_value());
   EXPECT_NEAR(wide->low, 1e-2, 1e-14);
@@ -501,8 +502,8 @@ TEST(FitBadInput, MissingAndCorruptFiles) {
 }
 
 TEST(FitBadInput, NonFiniteAndOutOfRangeValues) {
-  const auto pts = synthetic(rc::flowModel("bagnold"), vec({2.0}), logRates(1e-3, 1e-1, 4),
-                             0.02, nullptr);
+  const auto pts =
+      synthetic(rc::flowModel("bagnold"), vec({2.0}), logRates(1e-3, 1e-1, 4), 0.02, nullptr);
   auto j = flowCurveSummary(pts);
   j["points"][2]["stress_xy"]["mean"] = nullptr;  // how meanSem writes a NaN
   std::string e = errorOf([&] { rc::parseFlowCurve(j, "fc.json"); });
@@ -525,7 +526,8 @@ TEST(FitBadInput, TooFewRatesForAModel) {
   const auto& m = rc::flowModel("attractive_bagnold");
   const auto pts = synthetic(m, vec(cases()[3].theta), logRates(1e-4, 1e-1, 5), 0.02, nullptr);
   const std::string e = errorOf([&] { rc::fitFlowCurve(pts, rc::FitOptions{}); });
-  EXPECT_NE(e.find("5 distinct rates are too few: model attractive_bagnold has 5 parameters and needs at least 6"),
+  EXPECT_NE(e.find("5 distinct rates are too few: model attractive_bagnold has 5 parameters and "
+                   "needs at least 6"),
             std::string::npos)
       << e;
   // Replicates at the same rates do not count as rates.
@@ -604,7 +606,8 @@ TEST(Fit, ParameterAtItsBoundIsHeldFixed) {
     if (!fit.atBound[static_cast<std::size_t>(c)]) freeCols.push_back(c);
   ASSERT_FALSE(freeCols.empty());
   const VectorXd s = rc::flooredSem(pts, o.semFloorRelative);
-  Eigen::MatrixXd j(static_cast<Eigen::Index>(pts.size()), static_cast<Eigen::Index>(freeCols.size()));
+  Eigen::MatrixXd j(static_cast<Eigen::Index>(pts.size()),
+                    static_cast<Eigen::Index>(freeCols.size()));
   for (std::size_t c = 0; c < freeCols.size(); ++c) {
     const auto p = freeCols[c];
     const double h = 1e-6 * std::abs(fit.parameters(p));
@@ -620,9 +623,10 @@ TEST(Fit, ParameterAtItsBoundIsHeldFixed) {
   for (std::size_t a = 0; a < freeCols.size(); ++a)
     for (std::size_t b = 0; b < freeCols.size(); ++b) {
       const double e = expected(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-      EXPECT_NEAR(fit.covariance(freeCols[a], freeCols[b]), e,
-                  1e-5 * std::sqrt(expected(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)) *
-                                   expected(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(b))));
+      EXPECT_NEAR(
+          fit.covariance(freeCols[a], freeCols[b]), e,
+          1e-5 * std::sqrt(expected(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a)) *
+                           expected(static_cast<Eigen::Index>(b), static_cast<Eigen::Index>(b))));
     }
   const rc::FittedCurve curve(fit.model, fit.parameters, fit.covariance);
   for (const auto& draw : curve.resample(20, 3)) EXPECT_EQ(draw.parameters()(2), fit.parameters(2));
