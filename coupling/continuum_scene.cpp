@@ -18,24 +18,43 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A coupling fit seen through the continuum interface.
+// A coupling fit seen through the continuum interface. A fitted form with a finite stress at
+// g -> 0 (a yield stress: the attractive forms) is regularized as the analytic Herschel-Bulkley
+// curve is, by the factor (1 - exp(-g / eps)) (Papanastasiou), so that a solid band is a band at
+// g ~ 0 rather than a jump of the curve. eps = 1e-2 x the lowest fitted rate, reported as the
+// parameter `regularization`; the fit is untouched for g >> eps.
 class FitFlowCurve final : public continuum::FlowCurve {
  public:
-  explicit FitFlowCurve(std::unique_ptr<FittedCurve> fit) : fit_(std::move(fit)) {}
-  double stress(double g) const override { return fit_->stress(g); }
-  double slope(double g) const override { return fit_->slope(g); }
+  explicit FitFlowCurve(std::unique_ptr<FittedCurve> fit) : fit_(std::move(fit)) {
+    const auto [lo, hi] = fit_->rateRange();
+    regularization_ = (lo > 0.0 && std::isfinite(lo)) ? 1e-2 * lo : 1e-9;
+    scale_ = (lo > 0.0 && std::isfinite(hi)) ? std::sqrt(lo * hi) : 1.0;
+  }
+  double stress(double g) const override {
+    return fit_->stress(g) * (1.0 - std::exp(-std::abs(g) / regularization_));
+  }
+  double slope(double g) const override {
+    const double e = std::exp(-std::abs(g) / regularization_);
+    // at g = 0 the factor (1 - e) vanishes where a fitted power g^n (n < 1) has infinite slope
+    const double fitted = e < 1.0 ? fit_->slope(g) * (1.0 - e) : 0.0;
+    return fitted + std::abs(fit_->stress(g)) * e / regularization_;
+  }
   std::string name() const override { return fit_->model(); }
+  double rateScale() const override { return scale_; }
   std::map<std::string, double> parameters() const override {
     std::map<std::string, double> p;
     const auto names = fit_->parameterNames();
     for (std::size_t k = 0; k < names.size(); ++k) {
       p[names[k]] = fit_->parameters()(static_cast<Eigen::Index>(k));
     }
+    p["regularization"] = regularization_;
     return p;
   }
 
  private:
   std::unique_ptr<FittedCurve> fit_;
+  double regularization_ = 1e-9;
+  double scale_ = 1.0;
 };
 
 bool isFitModel(const std::string& model) {
@@ -61,8 +80,12 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
   }
   const std::string model = j["model"].get<std::string>();
   std::shared_ptr<const continuum::FlowCurve> curve;
+  bool yieldStress = false;
   if (isFitModel(model)) {
-    curve = std::make_shared<FitFlowCurve>(loadFittedCurve(file));
+    auto fit = loadFittedCurve(file);
+    const double lowest = fit->rateRange().first;
+    yieldStress = lowest > 0.0 && fit->stress(1e-3 * lowest) > 0.5 * fit->stress(lowest);
+    curve = std::make_shared<FitFlowCurve>(std::move(fit));
   } else {
     if (!j.contains("parameters") || !j["parameters"].is_object()) {
       throw std::invalid_argument(fmt::format("flow-curve file '{}' has no object 'parameters'", file));
@@ -85,7 +108,11 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
           fmt::format("flow-curve file '{}': rate_range = {} must be [low, high] with low < high",
                       file, r.dump()));
     }
-    curve = std::make_shared<continuum::RangedCurve>(curve, r[0].get<double>(), r[1].get<double>());
+    double low = r[0].get<double>();
+    // A yield stress (finite stress as g -> 0) makes the slow band a solid band at g ~ 0, below
+    // any measured rate by nature: the regularized curve is admitted down to 0 then.
+    if (yieldStress) low = 0.0;
+    curve = std::make_shared<continuum::RangedCurve>(curve, low, r[1].get<double>());
   }
   return curve;
 }
