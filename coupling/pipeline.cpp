@@ -144,7 +144,8 @@ Json compareRuns(const Json& prediction, const Json& band) {
 
 const char* defaultPipelineScene() {
   return R"(# rheoband default pipeline: weakly attractive disks at phi = 0.70 (docs/pipeline.md).
-# u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5.
+# u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5;
+# b = 0.5 makes the non-monotonicity stronger than the paper's b = 2.
 [system]
 n = 1000
 phi = 0.70
@@ -157,14 +158,14 @@ dt = 0.05
 
 [shear]
 rates = [3e-4, 6e-4, 1e-3, 2e-3, 4e-3, 1e-2, 3e-2]
-transient_strain = 1.0
-measure_strain = 4.0
+transient_strain = 2.0
+measure_strain = 5.0
 
 [band]
-n = 4000
-rates = [6e-4, 1.2e-3]
-transient_strain = 1.0
-measure_strain = 6.0
+n = 8000
+rates = [8e-4, 1.6e-3]
+transient_strain = 2.0
+measure_strain = 8.0
 )";
 }
 

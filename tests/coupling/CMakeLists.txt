@@ -6,3 +6,7 @@ if(TARGET rheoband)
                                 ${PROJECT_SOURCE_DIR}/examples/plot_flowcurve.py)
   set_tests_properties(fit_cli PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+if(RHEOBAND_OBSERVABLES)
+  add_rheoband_test(test_prediction_vs_measurement SOURCES test_prediction_vs_measurement.cpp
+                    LIBS rheoband_coupling)
+endif()
