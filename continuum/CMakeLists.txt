@@ -5,6 +5,7 @@ add_library(rheoband_continuum
   profile_analysis.cpp
   steady.cpp
   transient.cpp
+  periodic.cpp
 )
 target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rheoband_continuum

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "continuum/periodic.hpp"
 #include "continuum/steady.hpp"
 #include "tests/continuum/reference.hpp"
 
@@ -241,3 +242,41 @@ TEST(SteadyInput, BadInputIsAOneLineError) {
 }  // namespace
 }  // namespace rheoband::continuum
 
+
+namespace rheoband::continuum {
+namespace {
+
+// The full-periodic Newton path (KINSOL + KLU; mean and Fourier phase conditions, drift
+// unknown) agrees with the reflection-reduced solver on the non-symmetric curve, from a crude
+// tanh-pair guess: same stress, zero drift, the same profile cell by cell.
+TEST(SteadyPeriodic, FullPeriodicNewtonAgreesWithTheReducedSolver) {
+  SteadyProblem p;
+  p.curve = std::make_shared<BumpCurve>(0.1, 2.0, 1.0);
+  p.gradient.kappa0 = 2e-3;
+  p.height = 10.0;
+  p.rate = 3.0;
+  SteadyOptions so;
+  so.cells = 1000;
+  const auto reduced = solveSteady(p, so);
+  ASSERT_TRUE(reduced.banded) << reduced.message;
+  std::vector<double> g0(so.cells);
+  double mean = 0.0;
+  for (int i = 0; i < so.cells; ++i) {
+    const double y = (i + 0.5) * p.height / so.cells;
+    g0[i] = 0.5 + 5.5 * 0.5 * (std::tanh((y - 3.0) / 0.3) - std::tanh((y - 7.0) / 0.3));
+    mean += g0[i] / so.cells;
+  }
+  for (double& v : g0) v += p.rate - mean;
+  // The reduced profile has its fast band centred at L/2.
+  const auto full = solvePeriodic(p, g0, 0.5 * p.height);
+  ASSERT_TRUE(full.converged) << full.residual << " flag " << full.flag;
+  EXPECT_NEAR(full.selectedStress, reduced.selectedStress, 1e-10);
+  EXPECT_NEAR(full.drift, 0.0, 1e-12);
+  ASSERT_EQ(full.g.size(), reduced.g.size());
+  double diff = 0.0;
+  for (std::size_t i = 0; i < full.g.size(); ++i) diff = std::max(diff, std::abs(full.g[i] - reduced.g[i]));
+  EXPECT_LT(diff, 1e-8);
+}
+
+}  // namespace
+}  // namespace rheoband::continuum
