@@ -86,6 +86,15 @@ TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
   expectIdentical(full, resumed);
   EXPECT_FALSE(std::filesystem::exists(killed.checkpointPath));  // removed at the end
 
+  // killed mid-ramp, in the second stage (stage 1 has 3500 steps; last checkpoint at 4200)
+  ShearRunOptions midRamp = killed;
+  midRamp.stopAfterSteps = 4600;
+  ASSERT_TRUE(runShear(system(), ip, midRamp).stopped);
+  midRamp.stopAfterSteps = 0;
+  const auto resumedRamp = runShear(system(), ip, midRamp);
+  EXPECT_TRUE(resumedRamp.resumed);
+  expectIdentical(full, resumedRamp);
+
   // a checkpoint of another scene is refused, not silently used
   killed.stopAfterSteps = 800;
   runShear(system(), ip, killed);
