@@ -23,6 +23,8 @@ if "$rheoband" fit "$work/fc" --out "$work/fit" --set fit.draws=200 fit.require_
     || { fail "plot script"; cat "$work/plot_err"; }
   [ -s "$work/fit.png" ] || fail "no PNG"
   echo "ok: fit and plot"
+  checks=$((checks + 1))
+  $py "$(dirname "$0")/scipy_peer.py" "$work/fc" "$work/fit" || fail "scipy peer disagrees"
 else
   fail "good run exited $?"; cat "$work/stderr"
 fi
