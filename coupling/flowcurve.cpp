@@ -71,26 +71,32 @@ void writeTable(const std::string& path, const std::vector<std::string>& names,
 Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
   const ParticleScene ps = readParticleScene(scene, true);
   const std::vector<double> rates = flowCurveRates(scene);
+  const auto seeds = static_cast<std::size_t>(scene.integer("flowcurve.seeds", 1, closed(1, 100)));
   const int workers = static_cast<int>(scene.integer(
       "flowcurve.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
       closed(1, 256)));
   std::filesystem::create_directories(outDir);
   const std::string sceneText = scene.toToml();
-  std::vector<Json> points(rates.size());
-  std::vector<std::string> errors(rates.size());
+  const std::size_t jobs = rates.size() * seeds;
+  std::vector<Json> runs(jobs);
+  std::vector<std::string> errors(jobs);
   std::atomic<std::size_t> next{0};
   std::mutex printLock;
   auto worker = [&]() {
     omp_set_num_threads(1);
-    for (std::size_t k = next++; k < rates.size(); k = next++) {
+    for (std::size_t job = next++; job < jobs; job = next++) {
+      const std::size_t k = job / seeds, replica = job % seeds;
       try {
-        const std::string dir = (std::filesystem::path(outDir) / fmt::format("rate_{:02d}", k)).string();
+        const std::string dir = (std::filesystem::path(outDir) /
+                                 (seeds == 1 ? fmt::format("rate_{:02d}", k)
+                                             : fmt::format("rate_{:02d}_seed_{}", k, replica)))
+                                    .string();
         std::filesystem::create_directories(dir);
         particle::SystemParams system = ps.system;
-        system.seed = ps.system.seed + k;  // independent samples for the fit
+        system.seed = ps.system.seed + job;  // independent samples for the fit
         particle::ShearRunOptions o = shearOptions(ps, rates[k]);
         o.progress = false;
-        o.scene = sceneText + fmt::format("\n# flow-curve point {} rate {}\n", k, rates[k]);
+        o.scene = sceneText + fmt::format("\n# flow-curve run {} rate {}\n", job, rates[k]);
         o.h5mdPath = dir + "/shear.h5";
         o.checkpointPath = dir + "/checkpoint.bin";
         if (fresh) std::filesystem::remove(o.checkpointPath);
@@ -110,28 +116,72 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
         point["stationary"] = steady.stationary;
         point["seed"] = system.seed;
         writeJsonFile(dir, point);
-        points[k] = point;
+        runs[job] = point;
         const std::lock_guard<std::mutex> lock(printLock);
-        std::fprintf(stderr, "flowcurve: rate %.4g  stress_xy %.5g +- %.2g  (%s, %.1f s)\n", rates[k],
+        std::fprintf(stderr, "flowcurve: rate %.4g seed %llu  stress_xy %.5g +- %.2g  (%s, %.1f s)\n",
+                     rates[k], static_cast<unsigned long long>(system.seed),
                      stage.means.at("stress_xy").mean, stage.means.at("stress_xy").sem,
                      steady.stationary ? "stationary" : "NOT stationary", run.wallSeconds);
       } catch (const std::exception& e) {
-        errors[k] = e.what();
+        errors[job] = e.what();
       }
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 0; w < std::min<int>(workers, static_cast<int>(rates.size())); ++w) pool.emplace_back(worker);
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(jobs)); ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  for (std::size_t job = 0; job < jobs; ++job) {
+    if (!errors[job].empty()) {
+      throw std::runtime_error(fmt::format("rate {}: {}", rates[job / seeds], errors[job]));
+    }
+  }
+  // One point per rate. With several seeds: the mean over seeds, and as its error the larger of
+  // the seed-to-seed standard error and the combined block errors (small systems at low rates
+  // scatter far more from seed to seed than their block errors say).
+  std::vector<Json> points;
+  double cpu = 0;
   for (std::size_t k = 0; k < rates.size(); ++k) {
-    if (!errors[k].empty()) throw std::runtime_error(fmt::format("rate {}: {}", rates[k], errors[k]));
+    Json point = runs[k * seeds];
+    if (seeds > 1) {
+      for (auto& [key, value] : point.items()) {
+        if (!value.is_object() || !value.contains("mean")) continue;
+        std::vector<double> means, sems;
+        for (std::size_t r = 0; r < seeds; ++r) {
+          const Json& v = runs[k * seeds + r][key];
+          if (!v["mean"].is_number()) continue;
+          means.push_back(v["mean"].get<double>());
+          sems.push_back(v["sem"].is_number() ? v["sem"].get<double>() : 0.0);
+        }
+        if (means.empty()) continue;
+        double m = 0, var = 0, sem2 = 0;
+        for (double x : means) m += x;
+        m /= static_cast<double>(means.size());
+        for (double x : means) var += (x - m) * (x - m);
+        var /= std::max<double>(1.0, static_cast<double>(means.size()) - 1.0);
+        for (double e : sems) sem2 += e * e;
+        const double n = static_cast<double>(means.size());
+        value = meanSem(m, std::max(std::sqrt(var / n), std::sqrt(sem2) / n));
+      }
+      bool stationary = true;
+      double wall = 0;
+      Json seedList = Json::array();
+      for (std::size_t r = 0; r < seeds; ++r) {
+        stationary = stationary && runs[k * seeds + r]["stationary"].get<bool>();
+        wall += runs[k * seeds + r]["wall_seconds"].get<double>();
+        seedList.push_back(runs[k * seeds + r]["seed"]);
+      }
+      point["stationary"] = stationary;
+      point["wall_seconds"] = wall;
+      point["seeds"] = seedList;
+    }
+    cpu += point["wall_seconds"].get<double>();
+    points.push_back(point);
   }
   Json summary;
   summary["command"] = "flowcurve";
+  summary["seeds_per_rate"] = seeds;
   summary["points"] = points;
-  double wall = 0;
-  for (const auto& p : points) wall += p["wall_seconds"].get<double>();
-  summary["cpu_seconds"] = wall;
+  summary["cpu_seconds"] = cpu;
   summary["scene"] = sceneText;
   std::vector<std::string> names = {"rate", "stress_xy", "stress_xy_sem", "stress_xy_virial",
                                     "stress_xy_virial_sem", "pressure", "pressure_sem",

@@ -147,7 +147,7 @@ const char* defaultPipelineScene() {
 # u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5;
 # b = 0.5 makes the non-monotonicity stronger than the paper's b = 2.
 [system]
-n = 1000
+n = 500
 phi = 0.70
 u = 0.05
 damping = 0.5
@@ -157,13 +157,16 @@ seed = 1
 dt = 0.05
 
 [shear]
-rates = [3e-4, 6e-4, 1e-3, 2e-3, 4e-3, 1e-2, 3e-2]
-transient_strain = 2.0
-measure_strain = 5.0
+rates = [4e-4, 7e-4, 1.2e-3, 2e-3, 3.5e-3, 6e-3, 1.2e-2, 3e-2]
+transient_strain = 1.5
+measure_strain = 4.0
+
+[flowcurve]
+seeds = 3
 
 [band]
-n = 8000
-rates = [8e-4, 1.6e-3]
+n = 16000
+rates = [9e-4, 1.6e-3]
 transient_strain = 2.0
 measure_strain = 8.0
 )";
