@@ -15,3 +15,25 @@ if(TARGET rheoband)
     set_tests_properties(continuum_example_${example} PROPERTIES LABELS unit)
   endforeach()
 endif()
+
+# Bad input through the command line: exit status 2 and a one-line error naming the key.
+# Each case: scene|assignment|key (from_file.toml has a fitted curve with a data range).
+if(TARGET rheoband)
+  foreach(case "cubic|continuum.kappa=-1|continuum.kappa" "cubic|continuum.height=0|continuum.height"
+          "from_file|continuum.rate=20.0|continuum.rate"
+          "cubic|continuum.flow_curve.delta=-1|continuum.flow_curve.delta"
+          "cubic|continuum.kappa_form=\"laplace\"|continuum.kappa_form")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 scene)
+    list(GET parts 1 assignment)
+    list(GET parts 2 key)
+    string(MAKE_C_IDENTIFIER "${key}" name)
+    add_test(NAME continuum_cli_error_${name}
+             COMMAND ${CMAKE_COMMAND} -DRHEOBAND=$<TARGET_FILE:rheoband>
+                     -DSCENE=${PROJECT_SOURCE_DIR}/examples/continuum/${scene}.toml
+                     "-DSET=${assignment}" -DKEY=${key}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_error
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+    set_tests_properties(continuum_cli_error_${name} PROPERTIES LABELS unit)
+  endforeach()
+endif()
