@@ -631,3 +631,30 @@ TEST(Fit, ParameterAtItsBoundIsHeldFixed) {
   const rc::FittedCurve curve(fit.model, fit.parameters, fit.covariance);
   for (const auto& draw : curve.resample(20, 3)) EXPECT_EQ(draw.parameters()(2), fit.parameters(2));
 }
+
+// The resampled error of each window end has nominal coverage of the true end: over 200 noisy
+// realisations |end - true end| <= sem must hold with the frequency P(|Z| <= 1), checked
+// against the binomial acceptance interval at false-alarm probability 1e-3 per end.
+TEST(Window, ResampledErrorsCoverTheTrueWindow) {
+  constexpr int kRealisations = 200;
+  const auto c = cases()[3];
+  const auto& m = rc::flowModel(c.model);
+  const auto roots = attractiveBagnoldRoots(c.theta);
+  ASSERT_EQ(roots.size(), 2u);
+  rc::FitOptions o;
+  o.draws = 200;
+  Gauss noise(77);
+  int inside[2] = {0, 0};
+  for (int r = 0; r < kRealisations; ++r) {
+    const auto pts = synthetic(m, vec(c.theta), logRates(1e-4, 1e-1, 13), 0.02, &noise);
+    const auto fit = rc::fitModel(m, pts, o);
+    ASSERT_TRUE(fit.window.has_value());
+    if (std::abs(fit.window->best.low - roots[0]) <= fit.window->lowSem) ++inside[0];
+    if (std::abs(fit.window->best.high - roots[1]) <= fit.window->highSem) ++inside[1];
+  }
+  const auto [lo, hi] = binomialAcceptance(kRealisations, 0.6826894921370859, 1e-3);
+  for (int end = 0; end < 2; ++end) {
+    EXPECT_GE(inside[end], lo) << "end " << end << ": " << inside[end] << " of " << kRealisations;
+    EXPECT_LE(inside[end], hi) << "end " << end << ": " << inside[end] << " of " << kRealisations;
+  }
+}
