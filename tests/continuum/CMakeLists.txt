@@ -3,6 +3,11 @@ add_rheoband_test(continuum_steady_test SOURCES steady_test.cpp LIBS rheoband_co
 add_rheoband_test(continuum_transient_test SOURCES transient_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_hard_cases_test SOURCES hard_cases_test.cpp LIBS rheoband_continuum)
 
+# The scene reader and flow-curve files live in coupling/ (continuum_scene.cpp).
+if(TARGET rheoband_coupling)
+  add_rheoband_test(continuum_scene_test SOURCES continuum_scene_test.cpp LIBS rheoband_coupling)
+endif()
+
 # Examples with answer files: `rheoband predict` on each scene of examples/continuum/.
 if(TARGET rheoband)
   foreach(example cubic bump)
