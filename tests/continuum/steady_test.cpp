@@ -280,3 +280,38 @@ TEST(SteadyPeriodic, FullPeriodicNewtonAgreesWithTheReducedSolver) {
 
 }  // namespace
 }  // namespace rheoband::continuum
+
+namespace rheoband::continuum {
+namespace {
+
+// Invariances of the width (research note 2.5): kappa g'' = sigma - Sigma is invariant under
+// y -> y / sqrt(kappa), so with L and h scaled by sqrt(kappa) the discrete problem is the same
+// one: w / sqrt(kappa) is equal to round-off. And w does not depend on Gamma (the interfaces
+// only move) up to the exponentially small interaction of the interfaces (measured 2e-8 here).
+TEST(SteadyBump, WidthScalesAsSqrtKappaAndIgnoresTheRate) {
+  auto solve = [](double kappa, double height, double rate) {
+    SteadyProblem p;
+    p.curve = std::make_shared<BumpCurve>(0.1, 2.0, 1.0);
+    p.gradient.kappa0 = kappa;
+    p.height = height;
+    p.rate = rate;
+    SteadyOptions o;
+    o.cells = 2000;
+    const auto r = solveSteady(p, o);
+    EXPECT_TRUE(r.banded) << r.message;
+    return r;
+  };
+  const auto a = solve(2e-3, 10.0, 3.0);
+  const auto b = solve(8e-3, 20.0, 3.0);
+  EXPECT_NEAR(b.interfaceWidth / a.interfaceWidth, 2.0, 1e-9);
+  EXPECT_NEAR(b.selectedStress, a.selectedStress, 1e-11);
+  // Bands at least 4 wide (> 25 decay lengths) on both sides of each interface.
+  const auto c = solve(2e-3, 20.0, 2.4);
+  const auto d = solve(2e-3, 20.0, 3.6);
+  const auto e = solve(2e-3, 20.0, 3.0);
+  EXPECT_NEAR(c.interfaceWidth / e.interfaceWidth, 1.0, 1e-6);
+  EXPECT_NEAR(d.interfaceWidth / e.interfaceWidth, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace rheoband::continuum
