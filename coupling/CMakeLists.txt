@@ -14,6 +14,9 @@ target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_contin
   PRIVATE rheoband_warnings HDF5::HDF5 OpenMP::OpenMP_CXX)
 
 add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp)
+# The validation suite against the paper (coupling/validate.cpp) and `rheoband validate`.
+target_sources(rheoband_coupling PRIVATE validate.cpp)
+target_sources(rheoband PRIVATE cli/cmd_validate.cpp)
 target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::OpenMP_CXX rheoband_warnings)
 
 # Constitutive fits of flow curves (coupling/fit*.cpp) and `rheoband fit`.
@@ -29,6 +32,6 @@ target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 if(RHEOBAND_OBSERVABLES)
   target_sources(rheoband_coupling PRIVATE band.cpp pipeline.cpp)
   target_compile_definitions(rheoband_coupling PRIVATE RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp)
+  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp cli/cmd_compare.cpp)
   target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)
 endif()

@@ -9,6 +9,10 @@
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
+#ifdef RHEOBAND_HAVE_ANALYZE
+#include "particle/observables/non_affine_dynamics.hpp"
+#include "particle/observables/structure_factor.hpp"
+#endif
 
 namespace rheoband::cli {
 
@@ -50,6 +54,30 @@ void runShearCommand(const ShearCommand& cmd) {
   if (cmd.fresh) std::filesystem::remove(options.checkpointPath);
   coupling::Json summary;
   summary["command"] = "shear";
+  // Observables beyond the thermo ones run only when the scene asks for them.
+  const bool wantSq = scene.boolean("observables.structure_factor", false);
+  const bool wantMsd = scene.boolean("observables.non_affine", false);
+  const auto every = scene.integer("observables.every", 10, coupling::closed(1, 1e9));
+#ifdef RHEOBAND_HAVE_ANALYZE
+  particle::StructureFactorOptions sqOptions;
+  sqOptions.qMax = scene.real("observables.q_max", 10.0, coupling::above(0.0));
+  particle::StructureFactor structure(sqOptions);
+  particle::NonAffineOptions naOptions;
+  naOptions.rate = ps.rates.front();
+  particle::NonAffineDynamics nonAffine(naOptions);
+  long long samples = 0;
+  if (wantSq || wantMsd) {
+    options.hook = [&](const particle::Simulation& sim, std::size_t) {
+      if (samples++ % every != 0) return;
+      if (wantSq) structure.sample(sim.state(), sim.box(), sim.time());
+      if (wantMsd) nonAffine.sample(sim.state(), sim.box(), sim.time());
+    };
+  }
+#else
+  if (wantSq || wantMsd) {
+    throw std::invalid_argument("observables.* need the build with RHEOBAND_OBSERVABLES=ON");
+  }
+#endif
   try {
     const particle::ShearRunResult result = particle::runShear(ps.system, ps.integrator, options);
     const auto& stage = result.stages.front();
@@ -59,6 +87,24 @@ void runShearCommand(const ShearCommand& cmd) {
     summary["ns_per_particle_step"] = result.nsPerParticleStep;
     summary["resumed"] = result.resumed;
     summary["threads"] = omp_get_max_threads();
+#ifdef RHEOBAND_HAVE_ANALYZE
+    if (wantSq) {
+      const auto sq = structure.result();
+      summary["structure_factor"] = {{"q", sq.q},           {"S", sq.S},          {"S_sem", sq.SSem},
+                                     {"S00", sq.S00},       {"S11", sq.S11},      {"S01", sq.S01},
+                                     {"peak_q", sq.peakQ},  {"peak_S", sq.peakS}, {"peak_S_sem", sq.peakSSem},
+                                     {"samples", sq.samples}};
+    }
+    if (wantMsd) {
+      const auto na = nonAffine.result();
+      summary["non_affine"] = {
+          {"lag", na.lag}, {"msd_x", na.msdX}, {"msd_y", na.msdY},
+          {"mean_square_vx", coupling::meanSem(na.meanSquareVx.mean, na.meanSquareVx.sem)},
+          {"mean_square_vy", coupling::meanSem(na.meanSquareVy.mean, na.meanSquareVy.sem)},
+          {"diffusion_x", coupling::meanSem(na.diffusionX.mean, na.diffusionX.sem)},
+          {"diffusion_y", coupling::meanSem(na.diffusionY.mean, na.diffusionY.sem)}};
+    }
+#endif
   } catch (const particle::BlowUp& e) {
     summary["error"] = e.what();
     summary["blowup_step"] = e.step;

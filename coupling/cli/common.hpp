@@ -27,8 +27,10 @@ void registerShear(CLI::App& app);
 void registerFlowCurve(CLI::App& app);
 void registerBand(CLI::App& app);
 void registerPipeline(CLI::App& app);
+void registerCompare(CLI::App& app);
 void registerFit(CLI::App& app);
 void registerPredict(CLI::App& app);
 void registerAnalyze(CLI::App& app);
+void registerValidate(CLI::App& app);
 
 }  // namespace rheoband::cli

@@ -35,10 +35,12 @@ int main(int argc, char** argv) {
   rheoband::cli::registerFlowCurve(app);
   rheoband::cli::registerFit(app);
   rheoband::cli::registerPredict(app);
+  rheoband::cli::registerValidate(app);
 #ifdef RHEOBAND_HAVE_ANALYZE  // built with the observables (RHEOBAND_OBSERVABLES)
   rheoband::cli::registerAnalyze(app);
   rheoband::cli::registerBand(app);
   rheoband::cli::registerPipeline(app);
+  rheoband::cli::registerCompare(app);
 #endif
   try {
     app.parse(argc, argv);
