@@ -147,7 +147,7 @@ const char* defaultPipelineScene() {
 # u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5;
 # b = 0.5 makes the non-monotonicity stronger than the paper's b = 2.
 [system]
-n = 500
+n = 1000
 phi = 0.70
 u = 0.05
 damping = 0.5
@@ -157,16 +157,16 @@ seed = 1
 dt = 0.05
 
 [shear]
-rates = [4e-4, 7e-4, 1.2e-3, 2e-3, 3.5e-3, 6e-3, 1.2e-2, 3e-2]
-transient_strain = 1.5
-measure_strain = 4.0
+rates = [3e-4, 6e-4, 1e-3, 1.5e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2]
+transient_strain = 2.0
+measure_strain = 5.0
 
 [flowcurve]
-seeds = 3
+seeds = 2
 
 [band]
-n = 16000
-rates = [9e-4, 1.6e-3]
+n = 8000
+rates = [8e-4, 1.5e-3]
 transient_strain = 2.0
 measure_strain = 8.0
 )";
@@ -186,8 +186,9 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   const Json flow = runFlowCurve(scene, (out / "flowcurve").string(), fresh);
   // 2. constitutive fit; the banding prediction needs an unstable window
   std::fprintf(stderr, "pipeline: 2/5 fit\n");
-  FitOptions fitOptions = fitOptionsFromScene(scene);
-  fitOptions.requireWindow = true;
+  // Without a robust unstable window the prediction is homogeneous flow: a result, not an error
+  // (fit.require_window = true makes it an error).
+  const FitOptions fitOptions = fitOptionsFromScene(scene);
   const FitReport report = runFit((out / "flowcurve").string(), (out / "fit").string(), fitOptions);
   const auto curve = loadFittedCurve((out / "fit" / "flow_curve.json").string());
   // 3. large-system height and the rates to compare
@@ -211,18 +212,23 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
     request.kappa = scene.real("continuum.kappa", above(0.0));
     kappaSource = "given (continuum.kappa)";
   } else {
+    // kappa = 1 gives interfaces of about a particle diameter on these curves: the fallback
     const Json& first = band["points"].front();
+    const double rate = first["rate"].get<double>();
     const double w = meanOf(first["band"]["interface_width"]);
-    if (!first["band"]["banded"].get<bool>() || !(w > 0)) {
-      throw std::invalid_argument(fmt::format(
-          "pipeline: the large run at rate {} did not band, so kappa cannot be calibrated; give "
-          "continuum.kappa",
-          first["rate"].get<double>()));
+    request.kappa = 1.0;
+    kappaSource = fmt::format(
+        "default 1 (not calibrated: the large run at rate {:.4g} did not band or the prediction "
+        "does not band there)",
+        rate);
+    if (first["band"]["banded"].get<bool>() && w > 0) {
+      try {
+        request.kappa = calibrateKappa(*curve, height, rate, w, 1.0);
+        kappaSource = fmt::format("calibrated on the measured interface width {:.4g} at rate {:.4g}", w, rate);
+        calibrationRates.push_back(rate);
+      } catch (const std::invalid_argument&) {
+      }
     }
-    request.kappa = calibrateKappa(*curve, height, first["rate"].get<double>(), w, 1.0);
-    kappaSource = fmt::format("calibrated on the measured interface width {:.4g} at rate {:.4g}", w,
-                              first["rate"].get<double>());
-    calibrationRates.push_back(first["rate"].get<double>());
   }
   Json prediction = predictBands(*curve, request);
   prediction["kappa_source"] = kappaSource;
