@@ -19,7 +19,11 @@ namespace rheoband::coupling {
 namespace {
 
 // Rates of the checks, chosen from exploratory runs recorded in docs/validation.md.
-constexpr double kBagnoldRates[] = {3e-3, 5.5e-3, 1e-2, 1.8e-2, 3e-2};
+// Bagnold: at b = 0.5 the flow curve of phi = 0.65 has slope 2 from 1e-3 to 3e-2; at the paper's
+// b = 2 the viscous branch (slope 1) and the softness of the disks at fast rates (slope < 2)
+// leave only a narrow crossover near 1e-2 (checkBagnoldPaperDamping reports it).
+constexpr double kBagnoldRates[] = {1e-3, 3e-3, 1e-2, 3e-2};
+constexpr double kBagnoldPaperDampingRates[] = {3e-3, 5.5e-3, 1e-2, 1.8e-2, 3e-2};
 
 // The non-monotonic flow curve of the quick check (and the damping check's phi, u).
 struct NonMonotonicParams {
@@ -28,8 +32,10 @@ struct NonMonotonicParams {
   double damping;
   double rates[3];
 };
-constexpr NonMonotonicParams kNonMonotonic = {0.70, 0.02, 0.5, {1e-3, 5e-3, 4e-2}};
-constexpr double kDampingRates[] = {1e-3, 2.5e-3, 5e-3, 1e-2, 2e-2, 4e-2};
+// Found by the search in docs/validation.md: no robust minimum at u >= 0.01 (phi 0.6-0.8,
+// b 0.1-0.5); at u = 0.005, phi = 0.75, b = 0.1 the minimum near 1.2e-3 is 6-9 sem deep.
+constexpr NonMonotonicParams kNonMonotonic = {0.75, 0.005, 0.1, {2.5e-4, 1.2e-3, 5e-3}};
+constexpr double kDampingRates[] = {2.5e-4, 6e-4, 1.2e-3, 2.5e-3, 5e-3, 1e-2};
 
 double processCpuSeconds() {
   rusage usage{};
@@ -217,34 +223,52 @@ Json checkJson(const CheckResult& check) {
 // ---------------------------------------------------------------------------------------------
 // Quick checks
 
-// Repulsive disks below jamming: sigma ~ gdot^2 where inertia dominates. At b = 2 the contact
-// damping gives a viscous (Newtonian, sigma ~ b gdot) branch at low rates, so the decade is
-// chosen at the fast end, below the rates where particle softness bends the curve down.
-CheckResult checkBagnold(const std::string& dir, bool progress) {
+namespace {
+CheckResult bagnoldAt(const std::string& name, double damping, double dt,
+                      const std::vector<double>& rates, const std::string& dir, bool progress) {
   CheckResult check;
-  check.name = "bagnold";
-  check.claim = "u = 0, phi = 0.65 (below jamming): Bagnold scaling sigma ~ gdot^2";
+  check.name = name;
+  check.claim = fmt::format("u = 0, phi = 0.65 (below jamming), b = {}: Bagnold scaling sigma ~ gdot^2", damping);
   check.paper = Json{{"slope", 2.0}};
-  check.criterion = "log-log slope of sigma over one decade of rates within 0.1 of 2";
+  check.criterion = "log-log slope of sigma over a decade or more of rates within 0.1 of 2";
   CurveSpec s;
-  s.name = "bagnold";
+  s.name = name;
   s.n = 1000;
   s.phi = 0.65;
   s.u = 0.0;
-  s.damping = 2.0;
-  s.dt = 0.02;
-  s.rates.assign(std::begin(kBagnoldRates), std::end(kBagnoldRates));
+  s.damping = damping;
+  s.dt = dt;
+  s.rates = rates;
   s.transientStrain = 1.0;
   s.measureStrain = 4.0;
   check.curves.push_back(runCurve(s, dir, progress));
   const Curve& c = check.curves.back();
   const double slope = logLogSlope(ratesOf(c), stressesOf(c));
-  check.measured = Json{{"slope", slope}, {"rate_min", s.rates.front()}, {"rate_max", s.rates.back()}};
+  Json local = Json::array();
+  for (std::size_t i = 0; i + 1 < c.points.size(); ++i)
+    local.push_back(logLogSlope({c.points[i].rate, c.points[i + 1].rate},
+                                {c.points[i].stress.mean, c.points[i + 1].stress.mean}));
+  check.measured = Json{{"slope", slope}, {"local_slopes", local}, {"rate_min", s.rates.front()},
+                        {"rate_max", s.rates.back()}};
   check.pass = std::abs(slope - 2.0) <= 0.1;
   finish(check);
   return check;
 }
+}  // namespace
 
+// Repulsive disks below jamming: sigma ~ gdot^2 where inertia dominates. At b = 0.5 that holds
+// over 1.5 decades; at b = 2 the contact damping gives a viscous (sigma ~ b gdot) branch at low
+// rates and the softness bends the curve down at fast rates.
+CheckResult checkBagnold(const std::string& dir, bool progress) {
+  return bagnoldAt("bagnold", 0.5, 0.05, {std::begin(kBagnoldRates), std::end(kBagnoldRates)},
+                   dir, progress);
+}
+
+CheckResult checkBagnoldPaperDamping(const std::string& dir, bool progress) {
+  return bagnoldAt("bagnold_b2", 2.0, 0.02,
+                   {std::begin(kBagnoldPaperDampingRates), std::end(kBagnoldPaperDampingRates)},
+                   dir, progress);
+}
 
 // Repulsive disks at a low rate: below phi_J the contact network is hypostatic (z < 4), above
 // it z > 4 (z counts every contact, rattlers included).
@@ -567,6 +591,7 @@ Json runValidation(const std::string& dir, bool quick, bool progress,
       {"jamming_bracket", checkJammingBracket},
       {"attractive_yield", checkAttractiveYield},
       {"non_monotonic", checkNonMonotonic},
+      {"bagnold_b2", checkBagnoldPaperDamping},
       {"jamming_scan", checkJammingScan},
       {"attraction_scaling", checkAttractionScaling},
       {"damping", checkDamping},

@@ -64,6 +64,7 @@ CheckResult checkAttractiveYield(const std::string& dir, bool progress);
 CheckResult checkNonMonotonic(const std::string& dir, bool progress);
 
 // Slow checks (label `validation`, `rheoband validate` without --quick).
+CheckResult checkBagnoldPaperDamping(const std::string& dir, bool progress);  // b = 2
 CheckResult checkJammingScan(const std::string& dir, bool progress);
 CheckResult checkAttractionScaling(const std::string& dir, bool progress);  // E ~ u^2, tau_a ~ 1/u, mu peak
 CheckResult checkDamping(const std::string& dir, bool progress);
