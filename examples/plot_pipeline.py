@@ -32,6 +32,12 @@ def value(j):
     return math.nan, 0.0
 
 
+def numbers(values):
+    """JSON nulls (non-finite values) as NaN; None when nothing is finite."""
+    out = [math.nan if v is None else v for v in values]
+    return out if any(math.isfinite(v) for v in out) else None
+
+
 def main():
     out = sys.argv[1]
     here = os.path.dirname(os.path.abspath(__file__))
@@ -48,8 +54,10 @@ def main():
         rate = m["rate"]
         p = next((q for q in pred["predictions"] if abs(q["rate"] - rate) <= 1e-9 * rate), None)
         prof = m["profile"]
-        ax.errorbar(prof["y"], prof["local_rate"], yerr=prof["local_rate_sem"], fmt="o", ms=3,
-                    label="measured (centred)")
+        rates = numbers(prof["local_rate"])
+        if rates is not None:
+            ax.errorbar(prof["y"], rates, yerr=numbers(prof["local_rate_sem"]), fmt="o", ms=3,
+                        label="measured (centred)")
         if p is not None and p["profile"]["y"]:
             y, g = p["profile"]["y"], p["profile"]["g"]
             # the continuum profile has its fast band at L/2 like the centred measurement
@@ -68,7 +76,8 @@ def main():
     r = [row["rate"] for row in rows]
     mf = [value(row["measured_fraction"]) for row in rows]
     pf = [value(row["predicted_fraction"]) for row in rows]
-    ax.errorbar(r, [v for v, _ in mf], yerr=[e for _, e in mf], fmt="o", label="measured (large N)")
+    if any(math.isfinite(v) for v, _ in mf):
+        ax.errorbar(r, [v for v, _ in mf], yerr=[e for _, e in mf], fmt="o", label="measured (large N)")
     ax.errorbar(r, [v for v, _ in pf], yerr=[e for _, e in pf], fmt="s", mfc="none", label="continuum")
     lows = [value(q["rate_low"])[0] for q in pred["predictions"] if q["banded"]]
     highs = [value(q["rate_high"])[0] for q in pred["predictions"] if q["banded"]]

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The pipeline on a tiny scene (seconds): every step runs, every file is written, and the files
+# round-trip: `rheoband compare` on the written predict/ and band/ gives the pipeline's table,
+# and `rheoband fit` on the written flow curve gives the same fit. Bad input at a step (a flow
+# curve with too few rates) fails with exit 2 and leaves earlier results untouched.
+set -eu
+rheoband=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cat >"$work/tiny.toml" <<'TOML'
+[system]
+n = 120
+phi = 0.72
+u = 0.05
+damping = 0.5
+relax_steps = 200
+[integrator]
+dt = 0.05
+[shear]
+rates = [2e-3, 4e-3, 8e-3, 1.6e-2, 3.2e-2, 6.4e-2]
+transient_strain = 0.2
+measure_strain = 0.6
+[band]
+n = 300
+rates = [4e-3]
+transient_strain = 0.2
+measure_strain = 1.0
+[continuum]
+kappa = 0.5
+[predict]
+draws = 3
+[output]
+progress = false
+TOML
+"$rheoband" pipeline "$work/tiny.toml" --out "$work/p" >"$work/stdout"
+for f in summary.json flowcurve/summary.json flowcurve/flowcurve.h5 fit/summary.json \
+         fit/flow_curve.json band/summary.json band/band.h5 predict/summary.json compare/summary.json; do
+  [ -s "$work/p/$f" ] || { echo "FAIL: $f missing"; exit 1; }
+done
+"$rheoband" compare --predict "$work/p/predict" --band "$work/p/band" --out "$work/c" >/dev/null
+"$rheoband" fit "$work/p/flowcurve" --out "$work/f" >/dev/null
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+w = sys.argv[1]
+p = json.load(open(f"{w}/p/summary.json"))
+c = json.load(open(f"{w}/c/summary.json"))
+rows = p["comparison"]
+assert len(rows) == 1 and rows[0]["rate"] == 4e-3
+for key in ["predicted_fraction", "measured_fraction", "predicted_stress", "measured_stress",
+            "predicted_width", "measured_width"]:
+    assert set(rows[0][key]) == {"mean", "sem"}, key
+    assert rows[0][key] == c["comparison"][0][key], key
+# the measured stress is the large run's stress
+b = json.load(open(f"{w}/p/band/summary.json"))
+assert rows[0]["measured_stress"] == b["points"][0]["stress_xy"]
+f1 = json.load(open(f"{w}/p/fit/summary.json"))
+f2 = json.load(open(f"{w}/f/summary.json"))
+assert [m["parameters"] for m in f1["models"]] == [m["parameters"] for m in f2["models"]]
+assert p["kappa"] == 0.5
+print("pipeline files round-trip")
+PY
+# too few rates for the fit: exit 2, the earlier fit untouched
+before=$(md5sum "$work/p/fit/summary.json")
+printf '{"points": [{"rate": 1e-3, "stress_xy": {"mean": 1e-3, "sem": 1e-4}}]}\n' >"$work/few.json"
+mkdir -p "$work/few" && mv "$work/few.json" "$work/few/summary.json"
+set +e
+"$rheoband" fit "$work/few" --out "$work/p/fit" 2>"$work/err"
+status=$?
+set -e
+[ "$status" -eq 2 ] || { echo "FAIL: fit with one rate exited $status"; cat "$work/err"; exit 1; }
+[ "$(md5sum "$work/p/fit/summary.json")" = "$before" ] || { echo "FAIL: earlier fit overwritten"; exit 1; }
+echo "2 passed, 0 failed"
