@@ -6,6 +6,7 @@ add_library(rheoband_coupling
   shear_summary.cpp
   steady_state.cpp
   flowcurve.cpp
+  hdf5_output.cpp
   summary.cpp
 )
 target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include "coupling/particle_scene.hpp"
+#include "coupling/hdf5_output.hpp"
 #include "coupling/shear_summary.hpp"
 #include "particle/observables/band_analysis.hpp"
 #include "particle/observables/flow_profiles.hpp"
@@ -87,39 +88,26 @@ Json fitJson(const particle::TanhPairFit& f) {
 
 void writeProfiles(const std::string& path, const std::vector<particle::FlowProfilesResult>& profiles,
                    const std::vector<particle::BandResult>& bands, const std::vector<double>& rates) {
-  const std::string tmp = path + ".tmp";
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp);
-  auto put = [](hid_t g, const char* name, const std::vector<double>& v) {
-    const hsize_t n = v.size();
-    const hid_t space = H5Screate_simple(1, &n, nullptr);
-    const hid_t set = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(set);
-    H5Sclose(space);
-  };
+  Hdf5File file(path);
   for (std::size_t k = 0; k < profiles.size(); ++k) {
-    const hid_t g = H5Gcreate2(file, fmt::format("rate_{:02d}", k).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t g = file.group(fmt::format("rate_{:02d}", k));
     const auto& p = profiles[k];
-    put(g, "rate", {rates[k]});
-    put(g, "y", p.y);
-    put(g, "vx", p.vx);
-    put(g, "vx_sem", p.vxSem);
-    put(g, "local_rate", p.localRate);
-    put(g, "local_rate_sem", p.localRateSem);
-    put(g, "density", p.density);
-    put(g, "area_fraction", p.areaFraction);
-    put(g, "stress_xy", p.stressXy);
-    put(g, "z", p.z);
-    put(g, "band_centre_time", bands[k].time);
-    put(g, "band_centre", bands[k].centre);
-    put(g, "centred_y", bands[k].centredY);
-    put(g, "centred_local_rate", bands[k].centredRate);
-    put(g, "centred_local_rate_sem", bands[k].centredRateSem);
-    H5Gclose(g);
+    writeDataset(g, "rate", {rates[k]});
+    writeDataset(g, "y", p.y);
+    writeDataset(g, "vx", p.vx);
+    writeDataset(g, "vx_sem", p.vxSem);
+    writeDataset(g, "local_rate", p.localRate);
+    writeDataset(g, "local_rate_sem", p.localRateSem);
+    writeDataset(g, "density", p.density);
+    writeDataset(g, "area_fraction", p.areaFraction);
+    writeDataset(g, "stress_xy", p.stressXy);
+    writeDataset(g, "z", p.z);
+    writeDataset(g, "band_centre_time", bands[k].time);
+    writeDataset(g, "band_centre", bands[k].centre);
+    writeDataset(g, "centred_y", bands[k].centredY);
+    writeDataset(g, "centred_local_rate", bands[k].centredRate);
+    writeDataset(g, "centred_local_rate_sem", bands[k].centredRateSem);
   }
-  H5Fclose(file);
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace

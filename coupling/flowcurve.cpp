@@ -12,6 +12,7 @@
 #include <hdf5.h>
 #include <omp.h>
 
+#include "coupling/hdf5_output.hpp"
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/steady_state.hpp"
@@ -48,22 +49,9 @@ namespace {
 
 void writeTable(const std::string& path, const std::vector<std::string>& names,
                 const std::vector<std::vector<double>>& columns) {
-  const std::string tmp = path + ".tmp";
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp);
-  const hid_t group = H5Gcreate2(file, "flow_curve", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const hsize_t n = columns[k].size();
-    const hid_t space = H5Screate_simple(1, &n, nullptr);
-    const hid_t set = H5Dcreate2(group, names[k].c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT);
-    H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, columns[k].data());
-    H5Dclose(set);
-    H5Sclose(space);
-  }
-  H5Gclose(group);
-  H5Fclose(file);
-  std::filesystem::rename(tmp, path);
+  Hdf5File file(path);
+  const hid_t group = file.group("flow_curve");
+  for (std::size_t k = 0; k < names.size(); ++k) writeDataset(group, names[k], columns[k]);
 }
 
 }  // namespace

@@ -12,12 +12,15 @@
 
 #include "continuum/steady.hpp"
 #include "coupling/cli/common.hpp"
+#include "coupling/hdf5_output.hpp"
 #include "coupling/continuum_scene.hpp"
 #include "coupling/summary.hpp"
 
 namespace rheoband::cli {
 
 namespace {
+
+using coupling::writeDataset;
 
 // The cubic of the research note at three fluid fractions; runs in milliseconds.
 constexpr const char* kDefaultPredictScene = R"(# rheoband default continuum prediction
@@ -85,17 +88,6 @@ coupling::Json resultJson(const continuum::SteadyResult& r, double clustering) {
                  {"cells_per_width", r.cellsPerWidth},
                  {"wall_seconds", r.wallSeconds}};
   return j;
-}
-
-void writeDataset(hid_t loc, const std::string& name, const std::vector<double>& data) {
-  const hsize_t n = data.size();
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
-  const hid_t set =
-      H5Dcreate2(loc, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (set < 0) throw std::runtime_error("cannot create HDF5 dataset " + name);
-  if (!data.empty()) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-  H5Dclose(set);
-  H5Sclose(space);
 }
 
 void writeAttribute(hid_t loc, const std::string& name, double value) {

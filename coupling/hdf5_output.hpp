@@ -1,0 +1,29 @@
+#pragma once
+// Small HDF5 helpers for the coupling's result files (tables and profiles; the particle engine
+// writes its own H5MD files). A file is written to NAME.tmp and renamed when closed.
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+namespace rheoband::coupling {
+
+// A 1D double dataset `name` under `location` (a file or group id).
+void writeDataset(hid_t location, const std::string& name, const std::vector<double>& data);
+
+class Hdf5File {
+ public:
+  explicit Hdf5File(std::string path);  // creates path.tmp
+  ~Hdf5File();                          // closes; renames to path unless the write failed
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+  hid_t id() const { return file_; }
+  hid_t group(const std::string& name);  // created, closed with the file
+
+ private:
+  std::string path_;
+  hid_t file_;
+  std::vector<hid_t> groups_;
+};
+
+}  // namespace rheoband::coupling
