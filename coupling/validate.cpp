@@ -519,6 +519,72 @@ CheckResult checkAttractionScaling(const std::string& dir, bool progress) {
   return check;
 }
 
+namespace {
+// Rate where z falls through 4, log-interpolated between grid points; NaN when it never does.
+double zCrossing(const Curve& c) {
+  for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+    const double z0 = c.points[i].z.mean, z1 = c.points[i + 1].z.mean;
+    if (z0 >= 4.0 && z1 < 4.0) {
+      const double t = (z0 - 4.0) / (z0 - z1);
+      return std::exp(std::log(c.points[i].rate) +
+                      t * (std::log(c.points[i + 1].rate) - std::log(c.points[i].rate)));
+    }
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
+// tau_a ~ 1/u where the flow curve is non-monotonic (phi = 0.75, b = 0.1, small u): on a common
+// grid of gdot / u the minimum and the fall of z through 4 sit at the same gdot / u.
+CheckResult checkTauACollapse(const std::string& dir, bool progress) {
+  CheckResult check;
+  check.name = "tau_a_collapse";
+  check.claim = "the flow-curve minimum gdot* and the drop of z scale with u (tau_a ~ 1/u)";
+  check.paper = Json{{"tau_a_times_u", "constant"}};
+  check.criterion =
+      "on the common gdot/u grid the stress minimum of every u lies within one grid point of "
+      "the others, and the rate where z falls through 4, divided by u, within a factor 1.5 of "
+      "its geometric mean";
+  const std::vector<double> grid = {0.05, 0.12, 0.24, 0.5, 1.0, 2.0};
+  Json perU = Json::array();
+  std::vector<double> crossOverU;
+  std::size_t minIndexLo = grid.size(), minIndexHi = 0;
+  for (const double u : {0.0025, 0.005, 0.01}) {
+    CurveSpec s;
+    s.name = fmt::format("tau_a_u{:.4f}", u);
+    s.n = 1000;
+    s.phi = 0.75;
+    s.u = u;
+    s.damping = 0.1;
+    s.dt = 0.05;
+    for (const double g : grid) s.rates.push_back(g * u);
+    s.transientStrain = 2.0;
+    s.measureStrain = 4.0;
+    check.curves.push_back(runCurve(s, dir, progress));
+    const Curve& c = check.curves.back();
+    const std::size_t k = argMinStress(c);
+    minIndexLo = std::min(minIndexLo, k);
+    minIndexHi = std::max(minIndexHi, k);
+    crossOverU.push_back(zCrossing(c) / u);
+    perU.push_back(Json{{"u", u},
+                        {"rate_of_min_stress_over_u", grid[k]},
+                        {"dip_sigmas", dipSigmas(c)},
+                        {"sigma_min_over_u", c.points[k].stress.mean / u},
+                        {"rate_z_crosses_4_over_u", crossOverU.back()}});
+  }
+  double logMean = 0.0;
+  for (const double x : crossOverU) logMean += std::log(x) / static_cast<double>(crossOverU.size());
+  double spread = 1.0;
+  for (const double x : crossOverU) {
+    const double f = std::exp(std::abs(std::log(x) - logMean));
+    spread = std::isfinite(f) ? std::max(spread, f) : f;
+  }
+  check.measured = Json{{"per_u", perU}, {"z_cross_over_u_max_factor", spread}};
+  check.pass = minIndexHi - minIndexLo <= 1 && std::isfinite(spread) && spread <= 1.5;
+  finish(check);
+  return check;
+}
+
 // Damping: the dip of the flow curve gets deeper as b falls.
 CheckResult checkDamping(const std::string& dir, bool progress) {
   CheckResult check;
@@ -595,6 +661,7 @@ Json runValidation(const std::string& dir, bool quick, bool progress,
       {"jamming_scan", checkJammingScan},
       {"attraction_scaling", checkAttractionScaling},
       {"damping", checkDamping},
+      {"tau_a_collapse", checkTauACollapse},
       {"negative_pressure", checkNegativePressure}};
   constexpr std::size_t kQuickCount = 4;
   std::vector<CheckFn> checks;

@@ -68,6 +68,7 @@ CheckResult checkBagnoldPaperDamping(const std::string& dir, bool progress);  //
 CheckResult checkJammingScan(const std::string& dir, bool progress);
 CheckResult checkAttractionScaling(const std::string& dir, bool progress);  // E ~ u^2, tau_a ~ 1/u, mu peak
 CheckResult checkDamping(const std::string& dir, bool progress);
+CheckResult checkTauACollapse(const std::string& dir, bool progress);  // phi 0.75, b 0.1, small u
 CheckResult checkNegativePressure(const std::string& dir, bool progress);
 
 // Runs the quick checks, or all of them (or only those named in `only`), and writes

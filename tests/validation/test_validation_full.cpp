@@ -36,6 +36,16 @@ TEST(ValidationFull, SmallerDampingDeepensTheDip) {
   EXPECT_TRUE(check.pass) << check.measured.dump();
 }
 
+TEST(ValidationFull, MinimumAndCoordinationDropCollapseAgainstRateTimesTauA) {
+  const auto check = coupling::checkTauACollapse(scratch("tau_a"), false);
+  ASSERT_EQ(check.curves.size(), 3u);
+  for (const auto& c : check.curves) {
+    for (std::size_t i = 0; i < c.points.size(); ++i)  // the same gdot/u grid for every u
+      EXPECT_NEAR(c.points[i].rate / c.spec.u, check.curves[0].points[i].rate / check.curves[0].spec.u, 1e-9);
+  }
+  EXPECT_TRUE(check.pass) << check.measured.dump();
+}
+
 TEST(ValidationFull, NegativePressureAtLowPhiWithAttraction) {
   const auto check = coupling::checkNegativePressure(scratch("pressure"), false);
   bool negative = false;
