@@ -472,6 +472,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     to.endTime = 1e5 * deltaG / stressScale;
     to.steadyTolerance = 1e-6;
     to.keepSnapshots = false;
+    to.maxSteps = 20000;  // a fallback: bounded, an unconverged result is reported as such
     const TransientResult tr = relaxConstrained(q, full, to);
     r.relaxationSteps = tr.steps;
     setFromRates(std::vector<double>(tr.g.begin() + m, tr.g.end()));

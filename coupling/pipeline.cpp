@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -54,9 +55,17 @@ Json predictBands(const FittedCurve& fit, const PredictionRequest& request) {
   // resampled fits: the spread of each output is its uncertainty
   std::vector<std::vector<double>> fraction(request.rates.size()), stress(request.rates.size()),
       width(request.rates.size()), low(request.rates.size()), high(request.rates.size());
-  int failed = 0;
+  int failed = 0, used = 0;
+  const auto start = std::chrono::steady_clock::now();
   if (request.draws > 0 && fit.covariance().size() > 0) {
     for (const auto& draw : fit.resample(request.draws, request.seed)) {
+      // A time budget: a resampled curve can send the solver into its slow relaxation fallback.
+      // The draws used are reported; which ones are used does not depend on timing except here.
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+          request.budgetSeconds) {
+        break;
+      }
+      ++used;
       try {
         const auto results =
             continuum::solveSteadySweep(problemFor(draw, request.height, request.kappa), request.rates);
@@ -97,6 +106,7 @@ Json predictBands(const FittedCurve& fit, const PredictionRequest& request) {
   out["height"] = request.height;
   out["kappa"] = request.kappa;
   out["draws"] = request.draws;
+  out["draws_used"] = used;
   out["failed_draws"] = failed;
   out["predictions"] = list;
   return out;
@@ -183,7 +193,18 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
 
   // 1. small-N flow curve
   std::fprintf(stderr, "pipeline: 1/5 flow curve\n");
-  const Json flow = runFlowCurve(scene, (out / "flowcurve").string(), fresh);
+  // A step whose summary was written for this very scene is reused (a killed pipeline resumes).
+  auto reusable = [&](const fs::path& dir) -> std::optional<Json> {
+    const fs::path file = dir / "summary.json";
+    if (fresh || !fs::exists(file)) return std::nullopt;
+    Json j = readJsonFile(file.string());
+    const auto it = j.find("scene");
+    if (it == j.end() || !it->is_string() || it->get<std::string>() != scene.toToml()) return std::nullopt;
+    std::fprintf(stderr, "pipeline: reusing %s\n", file.c_str());
+    return j;
+  };
+  const auto flowCached = reusable(out / "flowcurve");
+  const Json flow = flowCached ? *flowCached : runFlowCurve(scene, (out / "flowcurve").string(), fresh);
   // 2. constitutive fit; the banding prediction needs an unstable window
   std::fprintf(stderr, "pipeline: 2/5 fit\n");
   // Without a robust unstable window the prediction is homogeneous flow: a result, not an error
@@ -200,7 +221,8 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   if (rates.empty()) throw std::invalid_argument("pipeline needs scene key band.rates (a list)");
   // 4. large runs with band analysis
   std::fprintf(stderr, "pipeline: 3/5 large runs (N = %lld)\n", large.n);
-  const Json band = runBand(scene, (out / "band").string(), fresh);
+  const auto bandCached = reusable(out / "band");
+  const Json band = bandCached ? *bandCached : runBand(scene, (out / "band").string(), fresh);
   // 5. prediction; kappa given, or calibrated on the measured interface at the first rate
   std::fprintf(stderr, "pipeline: 4/5 continuum prediction\n");
   PredictionRequest request{height, rates, 0.0,
@@ -212,20 +234,19 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
     request.kappa = scene.real("continuum.kappa", above(0.0));
     kappaSource = "given (continuum.kappa)";
   } else {
-    // kappa = 1 gives interfaces of about a particle diameter on these curves: the fallback
-    const Json& first = band["points"].front();
-    const double rate = first["rate"].get<double>();
-    const double w = meanOf(first["band"]["interface_width"]);
+    // Calibrated on the first large run that banded; kappa = 1 (interfaces of about a particle
+    // diameter on these curves) when none did or the prediction does not band there.
     request.kappa = 1.0;
-    kappaSource = fmt::format(
-        "default 1 (not calibrated: the large run at rate {:.4g} did not band or the prediction "
-        "does not band there)",
-        rate);
-    if (first["band"]["banded"].get<bool>() && w > 0) {
+    kappaSource = "default 1 (not calibrated: no large run banded where the prediction bands)";
+    for (const Json& point : band["points"]) {
+      const double rate = point["rate"].get<double>();
+      const double w = meanOf(point["band"]["interface_width"]);
+      if (!point["band"]["banded"].get<bool>() || !(w > 0)) continue;
       try {
         request.kappa = calibrateKappa(*curve, height, rate, w, 1.0);
         kappaSource = fmt::format("calibrated on the measured interface width {:.4g} at rate {:.4g}", w, rate);
         calibrationRates.push_back(rate);
+        break;
       } catch (const std::invalid_argument&) {
       }
     }

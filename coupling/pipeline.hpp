@@ -18,6 +18,7 @@ struct PredictionRequest {
   double kappa;                   // constant gradient coefficient
   int draws = 20;                 // fit resamples for the uncertainties (0: none)
   std::uint64_t seed = 7;
+  double budgetSeconds = 60.0;    // wall-time budget of the resampling
 };
 
 // Per rate: banded, selected_stress, rate_low, rate_high, fraction_high, interface_width (each
