@@ -118,7 +118,14 @@ def main():
         elif name == "jamming_scan":
             fig, ax = plt.subplots(1, 2, figsize=(9, 3.6), squeeze=False)
             jamming_scan(check, ax[0])
+        elif name == "tau_a_collapse":
+            fig, ax = plt.subplots(2, 4, figsize=(16, 7))
+            curves(check, ax[0], keys=("stress_xy", "energy_per_particle", "z", "mu"))
+            curves(check, ax[1], keys=("stress_xy", "energy_per_particle", "z", "mu"), scale_u=True)
+            for row in ax:
+                row[0].set_yscale("log")
         elif name == "attraction_scaling":
+
             fig, ax = plt.subplots(1, 4, figsize=(16, 3.6), squeeze=False)
             curves(check, ax[0], keys=("stress_xy", "energy_per_particle", "z", "mu"), scale_u=True)
             ax[0][3].set_ylim(-1, 4)
