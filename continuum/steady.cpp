@@ -461,7 +461,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     return f;
   };
   int flag = newton();
-  if (residualNow() > 10.0 * ftol && !mapped) {
+  if (residualNow() > 10.0 * ftol && !mapped && opt.relaxationFallback) {
     // Newton from the guess failed (stiff branches, a poor guess): relax the mirrored guess with
     // the constrained Allen-Cahn flow (which preserves the mirror symmetry) and polish again.
     std::vector<double> full(2 * m);

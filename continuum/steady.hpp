@@ -37,6 +37,8 @@ struct SteadyOptions {
   // fourth order in xi. `cells` then counts xi cells; cellsPerWidth targets the finest spacing.
   double clustering = 0.0;
   double clusterWidth = 4.0;
+  // When Newton from the guess fails, relax the guess (IDA) and polish; off: report the failure.
+  bool relaxationFallback = true;
 };
 
 struct SteadyResult {

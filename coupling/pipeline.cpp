@@ -67,10 +67,16 @@ Json predictBands(const FittedCurve& fit, const PredictionRequest& request) {
       }
       ++used;
       try {
-        const auto results =
-            continuum::solveSteadySweep(problemFor(draw, request.height, request.kappa), request.rates);
+        continuum::SteadyOptions quick;
+        quick.relaxationFallback = false;  // a draw Newton cannot solve counts as failed
+        const auto results = continuum::solveSteadySweep(
+            problemFor(draw, request.height, request.kappa), request.rates, quick);
         for (std::size_t k = 0; k < results.size(); ++k) {
           const auto& r = results[k];
+          if (r.banded && !r.converged) {
+            ++failed;
+            continue;
+          }
           // a draw whose curve does not band at this rate has fluid fraction 0 or 1
           fraction[k].push_back(r.banded ? r.fractionHigh : (request.rates[k] < r.rateLow ? 0.0 : 1.0));
           stress[k].push_back(r.selectedStress);
