@@ -340,8 +340,9 @@ CheckResult checkAttractiveYield(const std::string& dir, bool progress) {
   return check;
 }
 
-// A non-monotonic flow curve at one large attraction: the stress at an intermediate rate lies
-// below the stress at a lower and at a higher rate.
+// A non-monotonic flow curve at one chosen attraction (u = 0.005, 25 times the paper's 2e-4; no
+// robust minimum was found at u >= 0.01): the stress at an intermediate rate lies below the
+// stress at a lower and at a higher rate.
 CheckResult checkNonMonotonic(const std::string& dir, bool progress) {
   CheckResult check;
   check.name = "non_monotonic";
@@ -503,14 +504,13 @@ CheckResult checkAttractionScaling(const std::string& dir, bool progress) {
     mean += eOverU2[i] / static_cast<double>(eOverU2.size());
     logMean += std::log(zCrossOverU[i]) / static_cast<double>(zCrossOverU.size());
   }
-  bool pass = true;
   double eSpread = 0.0, crossSpread = 1.0;
   for (std::size_t i = 0; i < eOverU2.size(); ++i) {
     eSpread = std::max(eSpread, std::abs(eOverU2[i] / mean - 1.0));
     const double f = std::exp(std::abs(std::log(zCrossOverU[i]) - logMean));
     crossSpread = std::isfinite(f) ? std::max(crossSpread, f) : f;
   }
-  pass = eSpread <= 0.15 && std::isfinite(crossSpread) && crossSpread <= 1.5;
+  const bool pass = eSpread <= 0.15 && std::isfinite(crossSpread) && crossSpread <= 1.5;
   check.measured = Json{{"per_u", perU},
                         {"E_over_u2_max_relative_deviation", eSpread},
                         {"z_cross_over_u_max_factor", crossSpread}};

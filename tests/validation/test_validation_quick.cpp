@@ -52,7 +52,7 @@ TEST(ValidationQuick, AttractionGivesNegativeEnergyAndFiniteYieldStress) {
   EXPECT_TRUE(check.pass);
 }
 
-TEST(ValidationQuick, FlowCurveIsNonMonotonicAtLargeAttraction) {
+TEST(ValidationQuick, FlowCurveIsNonMonotonicAtWeakDamping) {
   const auto check = coupling::checkNonMonotonic(scratch("nonmono"), false);
   ASSERT_EQ(check.curves.size(), 1u);
   const auto& p = check.curves[0].points;
