@@ -1,5 +1,6 @@
 // rheoband: the command-line program. Subcommands are registered from cmd_*.cpp.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 
@@ -29,6 +30,10 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 }  // namespace rheoband::cli
 
 int main(int argc, char** argv) {
+  // Idle OpenMP threads sleep instead of spinning: on shared cores a spinning thread steals the
+  // time its partner needs (measured: 2 threads 3.6x slower than 1 at N = 2e4 when the machine is
+  // loaded; with passive waiting they are on par). The user's setting wins.
+  setenv("OMP_WAIT_POLICY", "passive", 0);
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);
