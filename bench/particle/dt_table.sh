@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Speed against error of the time step: the steady stress, pressure and energy at phi = 0.75,
-# u = 2e-4, rate = 1e-3 (N = 1000, b = 2) for dt from 0.005 to 0.1, with the wall time of each,
+# u = 2e-4, rate = 1e-3 (N = ${N:-1000}, b = 2) for dt from 0.005 to 0.1, with the wall time of each,
 # against a Richardson extrapolation dt -> 0 (velocity Verlet is second order) from the two
 # smallest steps. Usage: bench/particle/dt_table.sh RHEOBAND [OUTDIR]
 set -euo pipefail
 rheoband=$1
 out=${2:-$(mktemp -d)}
 for dt in 0.005 0.01 0.02 0.05 0.1; do
-  "$rheoband" shear --set system.n=1000 --set system.phi=0.75 --set system.u=2e-4 \
+  "$rheoband" shear --set system.n=${N:-1000} --set system.phi=0.75 --set system.u=2e-4 \
     --set system.damping=2 --set shear.rate=1e-3 --set shear.transient_strain=2 \
     --set shear.measure_strain=8 --set integrator.dt=$dt --set output.progress=false \
     --set integrator.threads=1 --out "$out/dt_$dt" >/dev/null
