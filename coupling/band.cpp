@@ -72,20 +72,6 @@ void perParticle(const particle::Simulation& sim, std::vector<double>& stress,
   }
 }
 
-Json fitJson(const particle::TanhPairFit& f) {
-  Json j;
-  j["banded"] = f.banded;
-  j["converged"] = f.converged;
-  j["rate_low"] = meanSem(f.gLow, f.gLowSem);
-  j["rate_high"] = meanSem(f.gHigh, f.gHighSem);
-  j["fluid_fraction"] = meanSem(f.fluidFraction, f.fluidFractionSem);
-  j["solid_fraction"] = meanSem(f.solidFraction, f.solidFractionSem);
-  j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
-  j["centre"] = meanSem(f.centre, f.centreSem);
-  j["reduced_chi2"] = f.dof > 0 ? f.chi2 / f.dof : NAN;
-  return j;
-}
-
 void writeProfiles(const std::string& path, const std::vector<particle::FlowProfilesResult>& profiles,
                    const std::vector<particle::BandResult>& bands, const std::vector<double>& rates) {
   Hdf5File file(path);
@@ -164,7 +150,7 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           analysis.addWindows(profiles[k], length);
           bands[k] = analysis.result();
           Json point = stageJson(run.stages[s]);
-          point["band"] = fitJson(bands[k].centredFit);
+          point["band"] = bandFitJson(bands[k].centredFit);
           point["band"]["banded_window_fraction"] = bands[k].bandedFraction;
           point["band"]["windows"] = bands[k].fits.size();
           std::vector<Json> centres;

@@ -146,7 +146,7 @@ Json compareRuns(const Json& prediction, const Json& band) {
     row["measured_banded"] = measuredBanded;
     row["predicted_fraction"] = (*p)["fraction_high"];
     // an unbanded measured profile is homogeneous flow: fluid fraction 1 above the window
-    row["measured_fraction"] = measuredBanded ? mb["fluid_fraction"] : meanSem(NAN, NAN);
+    row["measured_fraction"] = measuredBanded ? mb["fraction_high"] : meanSem(NAN, NAN);
     row["predicted_stress"] = (*p)["selected_stress"];
     row["measured_stress"] = m["stress_xy"];
     row["predicted_width"] = (*p)["interface_width"];

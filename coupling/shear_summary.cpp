@@ -18,4 +18,19 @@ Json stageJson(const particle::StageResult& stage) {
   return j;
 }
 
+Json bandFitJson(const particle::TanhPairFit& f) {
+  Json j;
+  j["banded"] = f.banded;
+  j["converged"] = f.converged;
+  j["rate_low"] = meanSem(f.gLow, f.gLowSem);
+  j["rate_high"] = meanSem(f.gHigh, f.gHighSem);
+  j["centre"] = meanSem(f.centre, f.centreSem);
+  j["fraction_high"] = meanSem(f.fluidFraction, f.fluidFractionSem);
+  j["fraction_low"] = meanSem(f.solidFraction, f.solidFractionSem);
+  j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
+  j["chi2"] = f.chi2;
+  j["dof"] = f.dof;
+  return j;
+}
+
 }  // namespace rheoband::coupling

@@ -14,6 +14,7 @@
 #include <hdf5.h>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
 #include "particle/observables/band_analysis.hpp"
 #include "particle/observables/flow_profiles.hpp"
@@ -54,20 +55,6 @@ Json array(const std::vector<double>& v) {
   return a;
 }
 
-Json fitJson(const p::TanhPairFit& f) {
-  Json j;
-  j["banded"] = f.banded;
-  j["converged"] = f.converged;
-  j["rate_low"] = meanSem(f.gLow, f.gLowSem);
-  j["rate_high"] = meanSem(f.gHigh, f.gHighSem);
-  j["centre"] = meanSem(f.centre, f.centreSem);
-  j["fraction_high"] = meanSem(f.fluidFraction, f.fluidFractionSem);
-  j["fraction_low"] = meanSem(f.solidFraction, f.solidFractionSem);
-  j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
-  j["chi2"] = f.chi2;
-  j["dof"] = f.dof;
-  return j;
-}
 
 // DIR/analyze.h5: the arrays of the summary as datasets, one group per observable.
 class H5Out {
@@ -201,7 +188,7 @@ int run(const AnalyzeOptions& o) {
     p::BandAnalysis bands;
     bands.addWindows(pr, length);
     br = bands.result();
-    Json jb = fitJson(br.centredFit);
+    Json jb = coupling::bandFitJson(br.centredFit);
     jb["banded_fraction"] = br.bandedFraction;
     jb["centred_y"] = array(br.centredY);
     jb["centred_local_rate"] = array(br.centredRate);

@@ -40,7 +40,7 @@ void registerBand(CLI::App& app) {
     for (const auto& p : summary["points"]) {
       std::printf("band: rate %.4g banded %s fluid fraction %s interface width %s\n",
                   p["rate"].get<double>(), p["band"]["banded"].get<bool>() ? "yes" : "no",
-                  p["band"]["fluid_fraction"].dump().c_str(), p["band"]["interface_width"].dump().c_str());
+                  p["band"]["fraction_high"].dump().c_str(), p["band"]["interface_width"].dump().c_str());
     }
   });
 }

@@ -44,7 +44,7 @@ TEST(PredictionVsMeasurement, BandAnalysisOfAContinuumProfileRecoversThePredicti
                             {"stress_xy", coupling::meanSem(1.0, 0.0)},
                             {"band",
                              {{"banded", fit.banded},
-                              {"fluid_fraction", coupling::meanSem(fit.fluidFraction, 0.0)},
+                              {"fraction_high", coupling::meanSem(fit.fluidFraction, 0.0)},
                               {"interface_width", coupling::meanSem(fit.interfaceWidth, 0.0)}}}}}}};
   const auto rows = coupling::compareRuns(prediction, band);
   ASSERT_EQ(rows.size(), 1u);
