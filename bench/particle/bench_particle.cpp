@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads = {1, 2};
   long long particleSteps = 40'000'000;  // per measurement, spread over the steps
   double u = 2e-4;
+  double skin = IntegratorParams{}.skin;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--threads" && a + 1 < argc) {
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
       particleSteps = std::atoll(argv[++a]);
     } else if (arg == "--u" && a + 1 < argc) {
       u = std::atof(argv[++a]);
+    } else if (arg == "--skin" && a + 1 < argc) {
+      skin = std::atof(argv[++a]);
     } else {
       sizes.push_back(std::atoll(arg.c_str()));
     }
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
     p.relaxSteps = 300;
     IntegratorParams ip;
     ip.dt = 0.02;
+    ip.skin = skin;
     omp_set_num_threads(2);
     const ParticleState start = relaxedState(p, ip);
     const long long steps = std::max(200LL, particleSteps / n);
@@ -80,10 +84,10 @@ int main(int argc, char** argv) {
       const double engineBytes =
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
       std::printf("%s\n",
-                  fmt::format("{{\"n\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
+                  fmt::format("{{\"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
                               "\"list_builds\": {}, \"engine_bytes_per_particle\": {:.0f}, "
                               "\"peak_rss_bytes_per_particle\": {:.0f}}}",
-                              n, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
+                              n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
                               sim.neighborList().builds() - buildsBefore, engineBytes / n,
                               peakRssBytes() / n)
                       .c_str());
