@@ -68,11 +68,7 @@ void NeighborList::reorderByCell(ParticleState& s) {
   }
   permute(s.species);
   permute(s.id);
-  // cellParticles_ becomes the identity in the new order
-  for (std::size_t k = 0; k < n; ++k) {
-    cellOf_[k] = 0;
-    cellParticles_[k] = static_cast<std::int32_t>(k);
-  }
+  // the cells are rebuilt by the caller for the new order
 }
 
 void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reorder) {

@@ -49,7 +49,6 @@ class NeighborList {
   // cells in the sheared frame: s = x - t y (t = wrapped offset / L), wrapped into [0, L)
   int cellsX_ = 0, cellsY_ = 0;
   std::vector<std::int32_t> cellOf_, cellStart_, cellParticles_;
-  std::vector<std::int32_t> order_;  // scratch for the reordering
 };
 
 }  // namespace rheoband::particle

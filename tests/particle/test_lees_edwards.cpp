@@ -110,7 +110,7 @@ TEST(LeesEdwards, UnwrappedCoordinatesDoNotDependOnTheOffsetWrapping) {
   auto run = [](double strain) {
     Simulation sim = freeParticle(strain, 0.0, 0.5);
     sim.mutableState().y[0] = sim.box().length() - 0.2;
-    for (int k = 0; k < 200; ++k) sim.step();  // crosses many times? once per L / (0.5 dt)
+    for (int k = 0; k < 200; ++k) sim.step();  // y advances 10: one crossing of the top
     const auto& s = sim.state();
     return std::make_pair(s.x[0] + s.unwrapX[0], s.y[0] + s.unwrapY[0]);
   };
