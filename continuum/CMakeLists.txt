@@ -6,10 +6,12 @@ add_library(rheoband_continuum
   steady.cpp
   transient.cpp
   periodic.cpp
+  spectral.cpp
+  fast_nvector.cpp
 )
 target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rheoband_continuum
   PRIVATE SUNDIALS::kinsol SUNDIALS::ida SUNDIALS::cvode SUNDIALS::nvecserial
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
-          SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr
+          SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr PkgConfig::FFTW3
           rheoband_warnings)

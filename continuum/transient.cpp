@@ -14,6 +14,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "continuum/fast_nvector.hpp"
 #include "continuum/stencil.hpp"
 #include "continuum/sundials_context.hpp"
 
@@ -413,7 +414,7 @@ TransientResult integrateMomentum(const SteadyProblem& problem, std::vector<doub
   const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
 
   detail::Context ctx;
-  detail::Vector u(N_VNew_Serial(n, ctx));
+  detail::Vector u(detail::newFastSerial(n, ctx));
   double* uv = N_VGetArrayPointer(u.get());
   // u_{i+1} - u_i = h (g_i - Gamma), u_0 = 0.
   uv[0] = 0.0;

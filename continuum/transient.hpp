@@ -42,6 +42,7 @@ struct TransientResult {
   long steps = 0;
   long residualEvaluations = 0;
   long jacobianEvaluations = 0;
+  long linearIterations = 0;  // iterative linear solvers only (integrateMomentumSpectral)
   double wallSeconds = 0.0;
   std::string message;
 };

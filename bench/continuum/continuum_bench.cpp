@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "continuum/steady.hpp"
+#include "continuum/spectral.hpp"
 #include "continuum/transient.hpp"
 
 using namespace rheoband::continuum;
@@ -185,6 +186,97 @@ void transient(const std::string& refDir) {
   }
 }
 
+// The 40500-cell reference of the transient: read from REFDIR/transient_reference.txt when the
+// `transient` mode wrote it, else computed (and written when REFDIR is given).
+std::vector<double> transientReference(const std::string& refDir, const SteadyProblem& p,
+                                       double w) {
+  if (!refDir.empty()) {
+    std::ifstream in(refDir + "/transient_reference.txt");
+    std::string header;
+    if (in && std::getline(in, header)) {
+      std::vector<double> g;
+      for (double v; in >> v;) g.push_back(v);
+      if (g.size() == 40500) return g;
+    }
+  }
+  TransientOptions o;
+  o.endTime = 0.5;
+  o.outputTimes = {0.5};
+  o.keepSnapshots = false;
+  o.relativeTolerance = 1e-12;
+  o.absoluteTolerance = 1e-14;
+  const TransientResult ref = integrateMomentum(p, transientStart(40500, p.height, w), o);
+  if (!refDir.empty()) writeProfile(refDir + "/transient_reference.txt", p.height, ref.g, 0, 0);
+  return ref.g;
+}
+
+// The same transient with the Fourier pseudo-spectral momentum form (continuum/spectral.hpp) on
+// N points that are cell centres of the reference grid (40500 / N odd); same reference, same
+// error (max over the points of |g - g_ref| at t = 0.5). Also prints, once, the distance of the
+// finest spectral run from the finite-difference reference (an independent check of both).
+void transientSpectral(const std::string& refDir) {
+  SteadyProblem p;
+  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
+  p.gradient.kappa0 = 1e-2;
+  p.height = 10.0;
+  p.rate = 2.0;
+  const double w = std::sqrt(2.0 * p.gradient.kappa0);
+  constexpr int kRef = 40500;
+  const std::vector<double> ref = transientReference(refDir, p, w);
+  TransientOptions o;
+  o.endTime = 0.5;
+  o.outputTimes = {0.5};
+  o.keepSnapshots = false;
+  for (int cells : {108, 180, 300, 324, 500, 540, 900, 1500}) {
+    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
+      if (cells == 1500 && tol != 1e-11) continue;
+      TransientOptions oc = o;
+      oc.relativeTolerance = tol;
+      oc.absoluteTolerance = tol * 1e-2;
+      const auto g0 = transientStart(cells, p.height, w);
+      TransientResult r;
+      const double sec = bestSeconds([&] { r = integrateMomentumSpectral(p, g0, oc); });
+      const int ratio = kRef / cells;
+      double ep = 0.0;
+      for (int k = 0; k < cells; ++k) ep = std::max(ep, std::abs(r.g[k] - ref[ratio * k + ratio / 2]));
+      std::printf(
+          "{\"case\": \"transient-spectral\", \"clustering\": 0, \"cells\": %d, \"tolerance\": "
+          "%.3g, \"stress_error\": 0, \"profile_error\": %.3e, \"width_error\": 0, "
+          "\"seconds\": %.4e, \"steps\": %ld, \"rhs\": %ld, \"linear_iterations\": %ld, "
+          "\"preconditioner_setups\": %ld, \"status\": %d}\n",
+          cells, tol, ep, sec, r.steps, r.residualEvaluations, r.linearIterations,
+          r.jacobianEvaluations, r.message.empty() ? 0 : 1);
+      std::fflush(stdout);
+    }
+  }
+}
+
+// One momentum-form run (no reference), for profiling: prints steps and time.
+void transientOne(int cells, double tol, bool spectral) {
+  SteadyProblem p;
+  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
+  p.gradient.kappa0 = 1e-2;
+  p.height = 10.0;
+  p.rate = 2.0;
+  const double w = std::sqrt(2.0 * p.gradient.kappa0);
+  TransientOptions o;
+  o.endTime = 0.5;
+  o.outputTimes = {0.5};
+  o.keepSnapshots = false;
+  o.relativeTolerance = tol;
+  o.absoluteTolerance = tol * 1e-2;
+  const auto g0 = transientStart(cells, p.height, w);
+  TransientResult r;
+  const double sec = bestSeconds([&] {
+    r = spectral ? integrateMomentumSpectral(p, g0, o) : integrateMomentum(p, g0, o);
+  });
+  std::printf("{\"cells\": %d, \"tolerance\": %.3g, \"steps\": %ld, \"rhs\": %ld, "
+              "\"jacobians\": %ld, \"linear_iterations\": %ld, \"seconds\": %.4e, "
+              "\"message\": \"%s\"}\n",
+              cells, tol, r.steps, r.residualEvaluations, r.jacobianEvaluations,
+              r.linearIterations, sec, r.message.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,6 +287,10 @@ int main(int argc, char** argv) {
   if (mode == "steady-cubic") steadyCubic();
   else if (mode == "steady-bump") steadyBump(refDir);
   else if (mode == "transient") transient(refDir);
+  else if (mode == "transient-spectral") transientSpectral(refDir);
+  else if (mode == "transient-one" || mode == "spectral-one") {
+    transientOne(std::atoi(argv[2]), std::atof(argv[3]), mode == "spectral-one");
+  }
   else {
     std::fprintf(stderr, "usage: continuum_bench steady-cubic|steady-bump|transient [REFDIR]\n");
     return 2;

@@ -172,9 +172,57 @@ def transient(refdir):
             emit("transient", cells, tol, 0.0, ep, 0.0, sec, sol.status)
 
 
+def transient_spectral(refdir, grids=(108, 180, 300, 324, 500, 540, 900),
+                       tols=(1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)):
+    """The same Fourier pseudo-spectral discretization as continuum/spectral.cpp (g at the
+    points, exact derivatives of the trigonometric interpolant, mean mode of the right-hand side
+    zero), solve_ivp(method="BDF") with the analytic dense Jacobian D2 (diag sigma' - kappa D2) / rho
+    (the spectral D2 is a dense matrix; BDF factors it with LAPACK)."""
+    kappa, height, rho, t_end = 1e-2, 10.0, 1.0, 0.5
+    w = np.sqrt(2 * kappa)
+    with open(f"{refdir}/transient_reference.txt") as f:
+        f.readline()
+        ref = np.loadtxt(f)
+    kref = len(ref)
+    for cells in grids:
+        h = height / cells
+        yc = (np.arange(cells) + 0.5) * h
+        g0 = 2.0 + 0.9 * (np.tanh((yc - 0.25 * height) / (1.5 * w)) -
+                          np.tanh((yc - 0.75 * height) / (1.5 * w)) - 1.0)
+        k2 = (2 * np.pi * np.arange(cells // 2 + 1) / height) ** 2
+        mk2 = -k2 / rho
+        k4 = kappa * k2 * k2 / rho
+        d2 = np.fft.irfft(-k2[:, None] * np.fft.rfft(np.eye(cells), axis=0), n=cells, axis=0)
+        d4 = kappa * (d2 @ d2) / rho
+        d2r = d2 / rho
+
+        def rhs(t, g):
+            sh = np.fft.rfft(1.0 + (g - 2.0) ** 3 - (g - 2.0))
+            fh = mk2 * sh - k4 * np.fft.rfft(g)
+            fh[0] = 0.0
+            return np.fft.irfft(fh, n=cells)
+
+        def jac(t, g):
+            return d2r * (3.0 * (g - 2.0) ** 2 - 1.0)[None, :] - d4
+
+        ratio = kref // cells
+        for tol in tols:
+            atol = tol * 1e-2 * 3.0  # as the C++ side: atol * |g|max (the unknowns are rates)
+
+            def run():
+                return solve_ivp(rhs, (0, t_end), g0, method="BDF", rtol=tol, atol=atol, jac=jac,
+                                 t_eval=[t_end])
+            sec, sol = best_seconds(run)
+            g = sol.y[:, -1]
+            ep = float(np.max(np.abs(g - ref[ratio * np.arange(cells) + ratio // 2])))
+            emit("transient-spectral", cells, tol, 0.0, ep, 0.0, sec, sol.status)
+
+
 if __name__ == "__main__":
     mode, refdir = sys.argv[1], sys.argv[2]
     if mode == "transient":
         transient(refdir)
+    elif mode == "transient-spectral":
+        transient_spectral(refdir)
     else:
         steady(mode, refdir)
