@@ -348,6 +348,11 @@ TransientResult integrateMomentumSpectral(const SteadyProblem& problem, std::vec
                 "CVodeSetPreconditioner");
   detail::check(CVodeSetMaxNumSteps(cv, o.maxSteps), "CVodeSetMaxNumSteps");
   detail::check(CVodeSetErrHandlerFn(cv, silentCvode, nullptr), "CVodeSetErrHandlerFn");
+  // GMRES stops at epslin times the Newton tolerance. With CVODE's default 0.05 the residual
+  // left in the stiff modes of some grids fed the local error estimate: at 256 points and
+  // rtol 1e-9, 2970 steps of 1.7e-4 instead of about 250 (no test failures; measured with
+  // CVodePrintAllStats). 0.01 removed it on every grid and tolerance of the benchmark.
+  detail::check(CVodeSetEpsLin(cv, 0.01), "CVodeSetEpsLin");
 
   TransientResult r;
   std::vector<double> s(n);

@@ -8,7 +8,7 @@
 // the error falls geometrically with N).
 //
 // Time stepping: CVODE BDF, Newton with GMRES (SPGMR) on the exact Jacobian-vector product
-// (FFTs), left-preconditioned by I - gamma J_FD with J_FD the fourth-order finite-difference
+// (FFTs; linear tolerance 0.01 of the Newton one), left-preconditioned by I - gamma J_FD with J_FD the fourth-order finite-difference
 // Jacobian of the same operator on the same points (periodic band of half-width 4, factored by
 // KLU and refactored with the symbolic analysis reused). The preconditioned operator has its
 // eigenvalues in about [1, 3.4] at the highest modes (the ratio of the spectral to the

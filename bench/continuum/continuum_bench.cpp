@@ -4,6 +4,9 @@
 //                 40500-cell solution (written to REFDIR/bump_reference.txt for the scipy peer)
 //   transient     momentum form on the cubic from a distorted band pair to t = 0.5: errors
 //                 against a 40500-cell, rtol 1e-12 run (REFDIR/transient_reference.txt)
+//   transient-spectral  the same transient with the Fourier pseudo-spectral momentum form
+//                 (continuum/spectral.hpp), same reference (read from REFDIR if there)
+//   transient-one CELLS RTOL / spectral-one POINTS RTOL  one run, no reference (profiling)
 // Optional ARGS 3, 4: the steady grid clustering B and width factor (SteadyOptions).
 // Each line: {"case", "clustering", "cells", "tolerance", "stress_error", "profile_error", "width_error",
 // "seconds"} with seconds the best of several repeats. The grids are odd divisors of the
@@ -154,6 +157,9 @@ std::vector<double> transientStart(int cells, double height, double w) {
   return g;
 }
 
+std::vector<double> transientReference(const std::string& refDir, const SteadyProblem& p,
+                                       double w);
+
 void transient(const std::string& refDir) {
   SteadyProblem p;
   p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
@@ -166,10 +172,8 @@ void transient(const std::string& refDir) {
   o.endTime = 0.5;
   o.outputTimes = {0.5};
   o.keepSnapshots = false;
-  o.relativeTolerance = 1e-12;
-  o.absoluteTolerance = 1e-14;
-  const TransientResult ref = integrateMomentum(p, transientStart(kRef, p.height, w), o);
-  if (!refDir.empty()) writeProfile(refDir + "/transient_reference.txt", p.height, ref.g, 0, 0);
+  TransientResult ref;
+  ref.g = transientReference(refDir, p, w);
   for (int cells : {180, 300, 500, 900, 1500, 2700, 4500, 8100}) {
     for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
       TransientOptions oc = o;
@@ -210,10 +214,26 @@ std::vector<double> transientReference(const std::string& refDir, const SteadyPr
   return ref.g;
 }
 
+// Six-point Lagrange interpolation of a periodic cell-centred profile on [0, L) at y (exact at
+// the cell centres; ~1e-16 between them on the 40500-cell reference, h/w = 1.7e-3).
+double interpolatePeriodic(const std::vector<double>& g, double height, double y) {
+  const int n = static_cast<int>(g.size());
+  const double t = y / (height / n) - 0.5;
+  const int k0 = static_cast<int>(std::floor(t)) - 2;
+  double sum = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    double l = 1.0;
+    for (int j = 0; j < 6; ++j) {
+      if (j != i) l *= (t - (k0 + j)) / static_cast<double>(i - j);
+    }
+    sum += l * g[((k0 + i) % n + n) % n];
+  }
+  return sum;
+}
+
 // The same transient with the Fourier pseudo-spectral momentum form (continuum/spectral.hpp) on
-// N points that are cell centres of the reference grid (40500 / N odd); same reference, same
-// error (max over the points of |g - g_ref| at t = 0.5). Also prints, once, the distance of the
-// finest spectral run from the finite-difference reference (an independent check of both).
+// N points (cell centres of N uniform cells); same reference, same error (max over the points of
+// |g - g_ref| at t = 0.5, the reference interpolated where N does not divide 40500 oddly).
 void transientSpectral(const std::string& refDir) {
   SteadyProblem p;
   p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
@@ -221,13 +241,12 @@ void transientSpectral(const std::string& refDir) {
   p.height = 10.0;
   p.rate = 2.0;
   const double w = std::sqrt(2.0 * p.gradient.kappa0);
-  constexpr int kRef = 40500;
   const std::vector<double> ref = transientReference(refDir, p, w);
   TransientOptions o;
   o.endTime = 0.5;
   o.outputTimes = {0.5};
   o.keepSnapshots = false;
-  for (int cells : {108, 180, 300, 324, 500, 540, 900, 1500}) {
+  for (int cells : {108, 180, 216, 240, 256, 270, 300, 324, 500, 540, 900, 1500}) {
     for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
       if (cells == 1500 && tol != 1e-11) continue;
       TransientOptions oc = o;
@@ -236,9 +255,10 @@ void transientSpectral(const std::string& refDir) {
       const auto g0 = transientStart(cells, p.height, w);
       TransientResult r;
       const double sec = bestSeconds([&] { r = integrateMomentumSpectral(p, g0, oc); });
-      const int ratio = kRef / cells;
       double ep = 0.0;
-      for (int k = 0; k < cells; ++k) ep = std::max(ep, std::abs(r.g[k] - ref[ratio * k + ratio / 2]));
+      for (int k = 0; k < cells; ++k) {
+        ep = std::max(ep, std::abs(r.g[k] - interpolatePeriodic(ref, p.height, r.y[k])));
+      }
       std::printf(
           "{\"case\": \"transient-spectral\", \"clustering\": 0, \"cells\": %d, \"tolerance\": "
           "%.3g, \"stress_error\": 0, \"profile_error\": %.3e, \"width_error\": 0, "

@@ -7,6 +7,9 @@ q' = g with p = 0 at both ends, q(0) = 0, q(L/2) = Gamma L/2 and the stress S as
 parameter; analytic Jacobians; the same tanh lever-rule guess as the C++ solver.
 transient: scipy.integrate.solve_ivp(method="BDF") on the same fourth-order momentum-form
 discretization as continuum/transient.cpp, with its analytic sparse Jacobian.
+transient-spectral: solve_ivp(method="BDF") on the Fourier pseudo-spectral discretization of
+continuum/spectral.cpp, with its analytic dense Jacobian (a second peer: the spectral
+discretization has no sparse Jacobian, and it is scipy's fastest at 1e-8).
 
 Errors are measured like the C++ side: the steady profile at scipy's own mesh nodes against the
 exact tanh (cubic) or a cubic spline of the C++ 40500-cell reference (bump); the transient at the
@@ -172,7 +175,22 @@ def transient(refdir):
             emit("transient", cells, tol, 0.0, ep, 0.0, sec, sol.status)
 
 
-def transient_spectral(refdir, grids=(108, 180, 300, 324, 500, 540, 900),
+def periodic_lagrange6(ref, height, y):
+    """Six-point Lagrange interpolation of the periodic cell-centred reference at y (as C++)."""
+    n = len(ref)
+    t = y / (height / n) - 0.5
+    k0 = np.floor(t).astype(int) - 2
+    out = np.zeros_like(y)
+    for i in range(6):
+        l = np.ones_like(y)
+        for j in range(6):
+            if j != i:
+                l *= (t - (k0 + j)) / (i - j)
+        out += l * ref[(k0 + i) % n]
+    return out
+
+
+def transient_spectral(refdir, grids=(108, 180, 216, 240, 256, 270, 300, 324, 500, 540, 900),
                        tols=(1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)):
     """The same Fourier pseudo-spectral discretization as continuum/spectral.cpp (g at the
     points, exact derivatives of the trigonometric interpolant, mean mode of the right-hand side
@@ -183,7 +201,6 @@ def transient_spectral(refdir, grids=(108, 180, 300, 324, 500, 540, 900),
     with open(f"{refdir}/transient_reference.txt") as f:
         f.readline()
         ref = np.loadtxt(f)
-    kref = len(ref)
     for cells in grids:
         h = height / cells
         yc = (np.arange(cells) + 0.5) * h
@@ -205,7 +222,7 @@ def transient_spectral(refdir, grids=(108, 180, 300, 324, 500, 540, 900),
         def jac(t, g):
             return d2r * (3.0 * (g - 2.0) ** 2 - 1.0)[None, :] - d4
 
-        ratio = kref // cells
+        gref = periodic_lagrange6(ref, height, yc)
         for tol in tols:
             atol = tol * 1e-2 * 3.0  # as the C++ side: atol * |g|max (the unknowns are rates)
 
@@ -214,7 +231,7 @@ def transient_spectral(refdir, grids=(108, 180, 300, 324, 500, 540, 900),
                                  t_eval=[t_end])
             sec, sol = best_seconds(run)
             g = sol.y[:, -1]
-            ep = float(np.max(np.abs(g - ref[ratio * np.arange(cells) + ratio // 2])))
+            ep = float(np.max(np.abs(g - gref)))
             emit("transient-spectral", cells, tol, 0.0, ep, 0.0, sec, sol.status)
 
 
