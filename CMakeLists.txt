@@ -13,6 +13,12 @@ option(RHEOBAND_WERROR "Treat compiler warnings as errors" OFF)
 option(RHEOBAND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(RHEOBAND_BUILD_TESTS "Build the test suite" ON)
 option(RHEOBAND_BUILD_BENCH "Build the benchmarks" ON)
+option(RHEOBAND_NATIVE "Compile the particle engine for the build machine's CPU (-march=native)" ON)
+
+# No contraction into FMA anywhere: the engine built for this CPU (AVX-512 pair loop) and a
+# generic build give the same numbers, and a vectorized loop the same bits as a scalar one (the
+# compiler never reorders the per-particle sums without -ffast-math).
+add_compile_options(-ffp-contract=off)
 
 # One warning set for every target of the project (not for third-party code).
 add_library(rheoband_warnings INTERFACE)

@@ -13,6 +13,10 @@ add_library(rheoband_particle
 target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX HDF5::HDF5
   PRIVATE rheoband_warnings fmt::fmt)
+# Only the engine: GCC 12 warns falsely inside its AVX-512 headers when Eigen code is built so.
+if(RHEOBAND_NATIVE)
+  target_compile_options(rheoband_particle PRIVATE -march=native)
+endif()
 # Observables of structure, dynamics and bands live in their own folder.
 option(RHEOBAND_OBSERVABLES "Build the observables folder" ON)
 if(RHEOBAND_OBSERVABLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/observables/CMakeLists.txt)

@@ -32,27 +32,17 @@ class LeesEdwardsBox {
   }
 
   // Separation r_i - r_j between nearest images, for positions inside the cell [0, L)^2.
-  // Written once here; the force loop, the neighbour list and the observables all use it.
+  // Written once here; the force loops, the neighbour list and the observables all use it.
+  // Branch-free so that the pair loops vectorize: after the y shift |dx| < 1.5 L, so one x
+  // shift always suffices. Shifting by 0 leaves a value unchanged, so the result is exactly
+  // that of the branching form, and the image of (-dx, -dy) is exactly the negated image.
   MinimumImage minimumImage(double dx, double dy) const {
-    int imageY = 0;
-    if (dy > halfLength_) {
-      dy -= length_;
-      dx -= wrappedOffset_;
-      imageY = 1;
-    } else if (dy < -halfLength_) {
-      dy += length_;
-      dx += wrappedOffset_;
-      imageY = -1;
-    }
-    // |dx| < 1.5 L here, so at most two shifts; branches beat floor() in the pair loop.
-    if (dx > halfLength_) {
-      dx -= length_;
-      if (dx > halfLength_) dx -= length_;
-    } else if (dx < -halfLength_) {
-      dx += length_;
-      if (dx < -halfLength_) dx += length_;
-    }
-    return {dx, dy, imageY};
+    const double shiftY = (dy > halfLength_ ? 1.0 : 0.0) - (dy < -halfLength_ ? 1.0 : 0.0);
+    dy -= shiftY * length_;
+    dx -= shiftY * wrappedOffset_;
+    const double shiftX = (dx > halfLength_ ? 1.0 : 0.0) - (dx < -halfLength_ ? 1.0 : 0.0);
+    dx -= shiftX * length_;
+    return {dx, dy, static_cast<int>(shiftY)};
   }
 
  private:

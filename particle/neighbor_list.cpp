@@ -21,7 +21,11 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
     const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
     maxD2 = std::max(maxD2, dx * dx + dy * dy);
   }
-  return 2.0 * std::sqrt(maxD2) + std::abs(box.offset() - refOffset_) >= skin_;
+  return needsRebuild(maxD2, box);
+}
+
+bool NeighborList::needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const {
+  return !valid_ || 2.0 * std::sqrt(maxDisplacement2) + std::abs(box.offset() - refOffset_) >= skin_;
 }
 
 void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box) {
@@ -117,6 +121,7 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
     }
     if (overflow) stride_ *= 2;
   }
+  buildPairs(n);
   refX_.resize(n);
   refY_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -128,8 +133,47 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   ++builds_;
 }
 
+void NeighborList::buildPairs(std::size_t n) {
+  // pairs of i: its neighbours j > i, in list order; contiguous from pairStart_[i]
+  pairStart_.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t* nb = neighbors(i);
+    pairStart_[i + 1] = static_cast<std::int32_t>(
+        std::count_if(nb, nb + counts_[i], [i](std::int32_t j) { return static_cast<std::size_t>(j) > i; }));
+  }
+  for (std::size_t i = 0; i < n; ++i) pairStart_[i + 1] += pairStart_[i];
+  const auto pairs = static_cast<std::size_t>(pairStart_[n]);
+  pairFirst_.resize(pairs);
+  pairSecond_.resize(pairs);
+  maxCount_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
+  incident_.assign(static_cast<std::size_t>(maxCount_) * n, static_cast<std::int32_t>(2 * pairs));
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t* nb = neighbors(i);
+    std::int32_t next = pairStart_[i];
+    for (std::int32_t k = 0; k < counts_[i]; ++k) {
+      const auto j = static_cast<std::size_t>(nb[k]);
+      if (j > i) {
+        pairFirst_[static_cast<std::size_t>(next)] = static_cast<std::int32_t>(i);
+        pairSecond_[static_cast<std::size_t>(next)] = nb[k];
+        incident_[static_cast<std::size_t>(k) * n + i] = 2 * next++;
+      } else {
+        // the pair was numbered by j: its rank among j's neighbours above j
+        std::int32_t p = pairStart_[j];
+        const std::int32_t* nbj = neighbors(j);
+        for (std::int32_t m = 0; static_cast<std::size_t>(nbj[m]) != i; ++m) {
+          if (static_cast<std::size_t>(nbj[m]) > j) ++p;
+        }
+        incident_[static_cast<std::size_t>(k) * n + i] = 2 * p + 1;
+      }
+    }
+  }
+}
+
 std::size_t NeighborList::memoryBytes() const {
-  return (neighbors_.capacity() + counts_.capacity() + cellOf_.capacity() +
+  return (neighbors_.capacity() + counts_.capacity() + pairFirst_.capacity() +
+          pairSecond_.capacity() + pairStart_.capacity() + incident_.capacity() + cellOf_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
          (refX_.capacity() + refY_.capacity()) * sizeof(double);
 }

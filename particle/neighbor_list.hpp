@@ -1,9 +1,13 @@
 #pragma once
-// Full Verlet list (every pair stored from both sides) built from a cell list in the sheared
-// (triclinic) frame of the Lees-Edwards cell. A full list lets each particle sum its own force
-// with no write conflicts; each particle's neighbours are sorted by id, so every force is the
-// same sum in the same order whatever the thread count, the memory order of the particles or the
-// step at which the list was built: runs, restarts and thread counts agree bit for bit.
+// Verlet list built from a cell list in the sheared (triclinic) frame of the Lees-Edwards cell,
+// held two ways:
+//  - the pairs, each once (i < j in memory order): the force loop computes every pair force once
+//    into a per-pair buffer, a flat loop that vectorizes;
+//  - per particle, its incident pairs in the order of the neighbours' ids, each with the sign of
+//    the pair force on that particle: the per-particle sums read the buffer in that order.
+// The force on i is then the same sum in the same order (the pair force on j is exactly minus
+// the one on i) whatever the thread count, the memory order of the particles or the step at
+// which the list was built: runs, restarts and thread counts agree bit for bit.
 //
 // Rebuild rule: a pair missing from the list is farther than r_cut + skin at the build; since
 // then its separation shrank by at most 2 * max displacement + |change of the image offset|
@@ -24,23 +28,44 @@ class NeighborList {
   NeighborList(double cutoffFactor, double skin) : cutoffFactor_(cutoffFactor), skin_(skin) {}
 
   bool needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const;
+  // The same rule, given the largest squared displacement since the build (the integrator
+  // measures it while it moves the particles, saving a pass).
+  bool needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const;
+  // Unwrapped positions at the last build; null before the first build.
+  const double* referenceX() const { return valid_ ? refX_.data() : nullptr; }
+  const double* referenceY() const { return valid_ ? refY_.data() : nullptr; }
+  std::size_t referenceSize() const { return refX_.size(); }
   // Builds the list; reorders the particle arrays by cell first when `reorder` is true.
   void build(ParticleState& s, const LeesEdwardsBox& box, bool reorder);
 
+  // Full list: the neighbours of i, sorted by id.
   std::int32_t count(std::size_t i) const { return counts_[i]; }
   const std::int32_t* neighbors(std::size_t i) const { return &neighbors_[i * stride_]; }
+  // Half list: pair p joins pairFirst()[p] < pairSecond()[p] (memory indices).
+  std::size_t pairCount() const { return pairFirst_.size(); }
+  const std::int32_t* pairFirst() const { return pairFirst_.data(); }
+  const std::int32_t* pairSecond() const { return pairSecond_.data(); }
+  // The k-th incident pair of i (same order as neighbors(i)), coded 2 p + sign: sign 0 if i is
+  // the pair's first particle (force +F_p on i), 1 if second (-F_p). Stored k-major (row k
+  // holds the k-th pair of every particle, so a row is read contiguously by SIMD lanes) with
+  // maxCount() rows; entries k >= count(i) are 2 pairCount(), a padding pair of zero force.
+  const std::int32_t* incidentRow(std::size_t k) const { return &incident_[k * counts_.size()]; }
+  std::int32_t maxCount() const { return maxCount_; }
   long long builds() const { return builds_; }
   std::size_t memoryBytes() const;
 
  private:
   void buildCells(const ParticleState& s, const LeesEdwardsBox& box);
   void reorderByCell(ParticleState& s);
+  void buildPairs(std::size_t n);
 
   double cutoffFactor_;
   double skin_;
   std::size_t stride_ = 16;
+  std::int32_t maxCount_ = 0;
   std::vector<std::int32_t> counts_;
   std::vector<std::int32_t> neighbors_;
+  std::vector<std::int32_t> pairFirst_, pairSecond_, pairStart_, incident_;
   // reference (unwrapped) positions and image offset of the last build
   std::vector<double> refX_, refY_;
   double refOffset_ = 0.0;

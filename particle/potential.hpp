@@ -4,17 +4,7 @@
 // force(x, invD) returns -dV/dr (positive = repulsive); energy(x) returns V.
 // The neighbour loop, the virial and the minimum image are written once in pair_forces.hpp.
 
-#include <bit>
-#include <cstdint>
-
 namespace rheoband::particle {
-
-// a if c else b, exactly, without a branch (the pair loop's conditions are unpredictable).
-inline double select(bool c, double a, double b) {
-  const std::uint64_t mask = 0 - static_cast<std::uint64_t>(c);
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
-                               (std::bit_cast<std::uint64_t>(b) & ~mask));
-}
 
 // u = 0: V = (1 - x)^2 for x < 1. No attraction branch is evaluated.
 struct HarmonicRepulsion {
@@ -31,12 +21,12 @@ struct SoftAttraction {
   double u;
   double cutoff() const { return 1.0 + 2.0 * u; }
   double force(double x, double invD) const {
-    return select(x < 1.0 + u, 2.0 * (1.0 - x) * invD, -2.0 * (1.0 + 2.0 * u - x) * invD);
+    // both branches evaluated and blended: the pair loop vectorizes
+    return x < 1.0 + u ? 2.0 * (1.0 - x) * invD : -2.0 * (1.0 + 2.0 * u - x) * invD;
   }
   double energy(double x) const {
-    if (x < 1.0 + u) return (1.0 - x) * (1.0 - x) - 2.0 * u * u;
     const double gap = 1.0 + 2.0 * u - x;
-    return -gap * gap;
+    return x < 1.0 + u ? (1.0 - x) * (1.0 - x) - 2.0 * u * u : -gap * gap;
   }
 };
 

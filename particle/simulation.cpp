@@ -1,9 +1,11 @@
 #include "particle/simulation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 namespace rheoband::particle {
 
@@ -52,31 +54,35 @@ void Simulation::setAffineVelocities() {
 }
 
 void Simulation::computeForces(bool sample) {
-  if (list_.needsRebuild(state_, box_)) {
+  computeForces(sample, list_.needsRebuild(state_, box_), 0.0);
+}
+
+void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
+  if (rebuild) {
     const bool reorder = list_.builds() == 0 || ++rebuildsSinceReorder_ >= kReorderEvery;
     if (reorder) rebuildsSinceReorder_ = 0;
     list_.build(state_, box_, reorder);
   }
   if (sample) sums_.resize(state_.size());
-  const ForceParams fp{system_.damping, rate_, system_.sizeRatio};
-  long long broken = -1;
+  const ForceParams fp{system_.damping, rate_};
+  PairForceResult result;
+  auto& b = pairBuffer_;
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};
-    broken = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, &sums_)
-                    : computePairForces<SoftAttraction, false>(pot, fp, state_, box_, list_, nullptr);
+    result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
+                    : computePairForces<SoftAttraction, false>(pot, fp, state_, box_, list_, b, nullptr, halfKick);
   } else {
     const HarmonicRepulsion pot{};
-    broken = sample
-                 ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, &sums_)
-                 : computePairForces<HarmonicRepulsion, false>(pot, fp, state_, box_, list_, nullptr);
+    result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
+                    : computePairForces<HarmonicRepulsion, false>(pot, fp, state_, box_, list_, b, nullptr, halfKick);
   }
-  if (broken >= 0 && overlapCheck_) {
-    throw BlowUp(step_, state_.id[static_cast<std::size_t>(broken)],
-                 "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
+  if (result.brokenId >= 0 && overlapCheck_) {
+    throw BlowUp(step_, result.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
   }
+  if (result.nonFinite) checkFinite();
 }
 
-void Simulation::driftAndRemap() {
+double Simulation::driftAndRemap() {
   const std::size_t n = state_.size();
   const double dt = integrator_.dt, half = 0.5 * dt;
   box_.setStrain(box_.strain() + rate_ * dt);
@@ -84,62 +90,66 @@ void Simulation::driftAndRemap() {
   const double offset = box_.wrappedOffset();
   const double jump = rate_ * length;
   auto& s = state_;
-  bool escaped = false;
-#pragma omp parallel for schedule(static) reduction(|| : escaped) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    s.vx[i] += half * s.fx[i];
-    s.vy[i] += half * s.fy[i];
-    double x = s.x[i] + dt * s.vx[i];
-    double y = s.y[i] + dt * s.vy[i];
-    const double x0 = x;
-    // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
-    // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
-    if (y >= length) {
-      y -= length;
-      x -= offset;
-      s.vx[i] -= jump;
-      s.unwrapY[i] += length;
-    } else if (y < 0.0) {
-      y += length;
-      x += offset;
-      s.vx[i] += jump;
-      s.unwrapY[i] -= length;
+  double* __restrict px = s.x.data();
+  double* __restrict py = s.y.data();
+  double* __restrict pvx = s.vx.data();
+  double* __restrict pvy = s.vy.data();
+  double* __restrict ux = s.unwrapX.data();
+  double* __restrict uy = s.unwrapY.data();
+  const double* __restrict pfx = s.fx.data();
+  const double* __restrict pfy = s.fy.data();
+  // displacement since the last list build, for the rebuild rule (no reference yet: rebuild)
+  const bool measure = list_.referenceX() != nullptr && list_.referenceSize() == n;
+  std::vector<double> noReference(measure ? 0 : n, 0.0);  // before the first build only
+  const double* __restrict refX = measure ? list_.referenceX() : noReference.data();
+  const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
+  double maxD2 = 0.0;
+  int escaped = 0;
+#pragma omp parallel num_threads(engineThreads(n)) reduction(| : escaped) reduction(max : maxD2)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    // Branch-free (the loop vectorizes); a shift by 0 leaves a value unchanged, so this is
+    // exactly the branching form of the remap.
+#pragma omp simd reduction(| : escaped) reduction(max : maxD2)
+    for (std::size_t i = begin; i < end; ++i) {
+      const double vxHalf = pvx[i] + half * pfx[i];
+      const double vy = pvy[i] + half * pfy[i];
+      double x = px[i] + dt * vxHalf;
+      double y = py[i] + dt * vy;
+      const double x0 = x;
+      // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
+      // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
+      const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
+      y -= crossed * length;
+      x -= crossed * offset;
+      uy[i] += crossed * length;
+      // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
+      x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
+      x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
+      // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
+      escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
+      ux[i] += x0 - x;
+      px[i] = x;
+      py[i] = y;
+      pvx[i] = vxHalf - crossed * jump;
+      pvy[i] = vy;
+      const double dx = x + ux[i] - refX[i], dy = y + uy[i] - refY[i];
+      maxD2 = std::max(maxD2, dx * dx + dy * dy);
     }
-    // A particle that moved more than a box length in one step (or became NaN) is a blow-up;
-    // flag it and stop after the loop.
-    if (!(y >= 0.0 && y < length)) {
-      escaped = true;
-      y = 0.0;
-    }
-    x -= length * std::floor(x / length);
-    if (x >= length) x -= length;  // floor of a value just below L rounds to L
-    s.unwrapX[i] += x0 - x;
-    s.x[i] = x;
-    s.y[i] = y;
   }
+  if (!measure) maxD2 = std::numeric_limits<double>::infinity();
   if (escaped) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
-          std::abs(s.vy[i]) * dt >= length) {
-        throw BlowUp(step_ + 1, s.id[i], "a particle moved more than a box length in one step");
+          std::max(std::abs(s.vx[i]), std::abs(s.vy[i])) * dt >= 0.5 * length) {
+        throw BlowUp(step_ + 1, s.id[i], "a particle moved more than half a box length in one step");
       }
     }
     throw BlowUp(step_ + 1, -1, "a particle left the cell");
   }
-}
-
-void Simulation::kick() {
-  const std::size_t n = state_.size();
-  const double half = 0.5 * integrator_.dt;
-  auto& s = state_;
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    s.vx[i] += half * s.fx[i];
-    s.vy[i] += half * s.fy[i];
-    bad = bad || !std::isfinite(s.vx[i] + s.vy[i]);
-  }
-  if (bad) checkFinite();
+  return maxD2;
 }
 
 void Simulation::checkFinite() const {
@@ -153,10 +163,10 @@ void Simulation::checkFinite() const {
 }
 
 void Simulation::step(bool sample) {
-  driftAndRemap();
+  const double maxDisplacement2 = driftAndRemap();
   ++step_;
-  computeForces(sample);
-  kick();  // stops the run at the first non-finite velocity
+  // forces, then the closing half kick in the same pass (stops at a non-finite velocity)
+  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt);
 }
 
 Thermo Simulation::thermo() const {

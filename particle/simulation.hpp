@@ -65,8 +65,9 @@ class Simulation {
   void setOverlapCheck(bool on) { overlapCheck_ = on; }
 
  private:
-  void driftAndRemap();
-  void kick();
+  // First half kick, drift, remap; returns the largest squared displacement since the list build.
+  double driftAndRemap();
+  void computeForces(bool sample, bool rebuild, double halfKick);
   void checkFinite() const;
 
   SystemParams system_;
@@ -76,6 +77,7 @@ class Simulation {
   LeesEdwardsBox box_;
   NeighborList list_;
   PairSums sums_;
+  PairBuffer pairBuffer_;
   long long step_;
   long long rebuildsSinceReorder_ = 0;
   bool overlapCheck_ = true;

@@ -1,6 +1,8 @@
 // Engine speed: ns per particle-step and memory per particle at the state point
 // (phi = 0.75, u = 2e-4, rate = 1e-4, dt = 0.02, b = 2), for several N and thread counts.
-// Prints one JSON object per line. Usage: bench_particle [N ...] [--threads 1,2] [--steps S]
+// Prints one JSON object per line.
+// Usage: bench_particle [N ...] [--threads 1,2] [--work particle-steps] [--warmup steps]
+//                       [--u U] [--skin S]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -14,6 +16,7 @@
 
 #include "particle/initial_state.hpp"
 #include "particle/simulation.hpp"
+#include "particle/threads.hpp"
 
 using namespace rheoband::particle;
 
@@ -37,6 +40,8 @@ int main(int argc, char** argv) {
   long long particleSteps = 40'000'000;  // per measurement, spread over the steps
   double u = 2e-4;
   double skin = IntegratorParams{}.skin;
+  long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
+  ensurePassiveOpenMPWaiting(argv);  // as the rheoband program
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--threads" && a + 1 < argc) {
@@ -50,6 +55,8 @@ int main(int argc, char** argv) {
       particleSteps = std::atoll(argv[++a]);
     } else if (arg == "--u" && a + 1 < argc) {
       u = std::atof(argv[++a]);
+    } else if (arg == "--warmup" && a + 1 < argc) {
+      warmupSteps = std::atoll(argv[++a]);
     } else if (arg == "--skin" && a + 1 < argc) {
       skin = std::atof(argv[++a]);
     } else {
@@ -76,7 +83,7 @@ int main(int argc, char** argv) {
       Simulation sim(p, ip, 1e-4, start);
       sim.setAffineVelocities();
       sim.computeForces(false);
-      for (int k = 0; k < 50; ++k) sim.step(false);  // warm-up, first list build
+      for (long long k = 0; k < warmupSteps; ++k) sim.step(false);
       const long long buildsBefore = sim.neighborList().builds();
       const auto t0 = std::chrono::steady_clock::now();
       for (long long k = 0; k < steps; ++k) sim.step(false);
@@ -85,10 +92,13 @@ int main(int argc, char** argv) {
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
       std::printf("%s\n",
                   fmt::format("{{\"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
-                              "\"list_builds\": {}, \"engine_bytes_per_particle\": {:.0f}, "
+                              "\"list_builds\": {}, \"pairs_per_particle\": {:.2f}, \"max_neighbors\": {}, "
+                              "\"engine_bytes_per_particle\": {:.0f}, "
                               "\"peak_rss_bytes_per_particle\": {:.0f}}}",
                               n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
-                              sim.neighborList().builds() - buildsBefore, engineBytes / n,
+                              sim.neighborList().builds() - buildsBefore,
+                              static_cast<double>(sim.neighborList().pairCount()) / n,
+                              sim.neighborList().maxCount(), engineBytes / n,
                               peakRssBytes() / n)
                       .c_str());
       std::fflush(stdout);

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
+#include "particle/threads.hpp"
 
 namespace rheoband::cli {
 
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   // Idle OpenMP threads sleep instead of spinning: on shared cores a spinning thread steals the
   // time its partner needs (measured: 2 threads 3.6x slower than 1 at N = 2e4 when the machine is
   // loaded; with passive waiting they are on par). The user's setting wins.
-  setenv("OMP_WAIT_POLICY", "passive", 0);
+  rheoband::particle::ensurePassiveOpenMPWaiting(argv);
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);

@@ -19,7 +19,8 @@ std::pair<double, double> forceOnFirst(ParticleState s, double strain, double ra
   box.setStrain(strain);
   NeighborList list(1.1, 0.3);
   list.build(s, box, false);
-  computePairForces<SoftAttraction, false>(SoftAttraction{0.05}, {2.0, rate, 1.4}, s, box, list, nullptr);
+  PairBuffer buffer;
+  computePairForces<SoftAttraction, false>(SoftAttraction{0.05}, {2.0, rate}, s, box, list, buffer, nullptr);
   return {s.fx[0], s.fy[0]};
 }
 

@@ -97,10 +97,11 @@ std::pair<double, double> pairForce(double r, double d0, double d1, double u, do
   LeesEdwardsBox box(40.0);
   NeighborList list(1 + 2 * u, 0.3);
   list.build(s, box, false);
-  const ForceParams fp{b, 0.0, 1.4};
+  const ForceParams fp{b, 0.0};
   PairSums sums;
   sums.resize(2);
-  computePairForces<SoftAttraction, true>(SoftAttraction{u}, fp, s, box, list, &sums);
+  PairBuffer buffer;
+  computePairForces<SoftAttraction, true>(SoftAttraction{u}, fp, s, box, list, buffer, &sums);
   return {s.fx[0], s.fy[0]};
 }
 
@@ -132,10 +133,81 @@ TEST(PairLoop, VirialOfAKnownConfiguration) {
   list.build(s, box, false);
   PairSums sums;
   sums.resize(2);
-  computePairForces<HarmonicRepulsion, true>(HarmonicRepulsion{}, {0.0, 0.0, 1.4}, s, box, list, &sums);
+  PairBuffer buffer;
+  computePairForces<HarmonicRepulsion, true>(HarmonicRepulsion{}, {0.0, 0.0}, s, box, list, buffer, &sums);
   const double force = 2 * (1 - 0.9);
   EXPECT_NEAR(sums.virialXX[0] + sums.virialXX[1], 0.9 * force, 1e-14);
   EXPECT_NEAR(sums.virialXY[0] + sums.virialXY[1], 0.0, 1e-15);
   EXPECT_NEAR(sums.energy[0] + sums.energy[1], 0.01, 1e-15);
   EXPECT_DOUBLE_EQ(sums.repulsive[0] + sums.repulsive[1], 1.0);
+}
+
+// Many particles in a sheared box, pairs across every boundary: the engine's two-pass loop
+// (half list, per-pair buffer, per-particle sums) against a brute-force sum over all pairs
+// written here with eqs. (1)-(2), the minimum image and the image velocity; and the virial,
+// energy and contacts of the sampled path against the same sum.
+TEST(PairLoop, ManyParticlesMatchABruteForceSumOverAllPairs) {
+  const double u = 0.05, b = 1.5, rate = 0.02, length = 14.0;
+  const int n = 220;
+  ParticleState s;
+  s.resize(n);
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < n; ++i) {
+    s.x[i] = length * uniform();
+    s.y[i] = length * uniform();
+    s.vx[i] = 0.2 * (uniform() - 0.5);
+    s.vy[i] = 0.2 * (uniform() - 0.5);
+    s.species[i] = static_cast<std::uint8_t>(i % 2);
+    s.diameter[i] = i % 2 == 0 ? 1.0 : 1.4;
+    s.id[i] = (i * 37) % n;  // memory order != id order
+  }
+  for (double strain : {0.0, 0.37, 0.93}) {
+    LeesEdwardsBox box(length);
+    box.setStrain(strain);
+    NeighborList list(1 + 2 * u, 0.3);
+    list.build(s, box, false);
+    PairBuffer buffer;
+    PairSums sums;
+    sums.resize(n);
+    computePairForces<SoftAttraction, true>(SoftAttraction{u}, {b, rate}, s, box, list, buffer, &sums);
+    double contacts = 0.0, energy = 0.0, virialXY = 0.0, engineContacts = 0.0, engineEnergy = 0.0,
+           engineVirialXY = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double fx = 0.0, fy = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        // minimum image written out: y first (the image of j one period up is shifted by the
+        // offset and moves faster by rate * L), then x
+        double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], dvx = s.vx[i] - s.vx[j];
+        const double wo = box.wrappedOffset();
+        if (dy > length / 2) { dy -= length; dx -= wo; dvx -= rate * length; }
+        if (dy < -length / 2) { dy += length; dx += wo; dvx += rate * length; }
+        dx -= length * std::round(dx / length);
+        const double r = std::hypot(dx, dy), d = 0.5 * (s.diameter[i] + s.diameter[j]);
+        if (r >= d * (1 + 2 * u)) continue;
+        const double vAlong = (dvx * dx + (s.vy[i] - s.vy[j]) * dy) / r;
+        const double f = paperF(r, d, u) - (r < d ? b * vAlong : 0.0);
+        fx += f * dx / r;
+        fy += f * dy / r;
+        if (j > i) {
+          contacts += 1.0;
+          energy += paperV(r, d, u);
+          virialXY += dx * f * dy / r;
+        }
+      }
+      EXPECT_NEAR(s.fx[i], fx, 1e-12) << "particle " << i << " strain " << strain;
+      EXPECT_NEAR(s.fy[i], fy, 1e-12) << "particle " << i << " strain " << strain;
+      engineContacts += sums.repulsive[i] + sums.attractive[i];
+      engineEnergy += sums.energy[i];
+      engineVirialXY += sums.virialXY[i];
+    }
+    EXPECT_GT(contacts, 50.0);  // the configuration is dense enough to test something
+    EXPECT_NEAR(engineContacts, contacts, 1e-12);
+    EXPECT_NEAR(engineEnergy, energy, 1e-10);
+    EXPECT_NEAR(engineVirialXY, virialXY, 1e-10);
+  }
 }
