@@ -8,6 +8,7 @@ add_library(rheoband_continuum
   periodic.cpp
   spectral.cpp
   fast_nvector.cpp
+  periodic_band.cpp
 )
 target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rheoband_continuum

@@ -53,12 +53,21 @@ void addConst(N_Vector x, double b, N_Vector z) {
   double* zd = data(z);
   for (sunindextype i = 0, n = size(x); i < n; ++i) zd[i] = xd[i] + b;
 }
+// Reductions with four partial sums: a single running sum is one add latency per element.
 double dotProd(N_Vector x, N_Vector y) {
   const double* xd = data(x);
   const double* yd = data(y);
-  double s = 0.0;
-  for (sunindextype i = 0, n = size(x); i < n; ++i) s += xd[i] * yd[i];
-  return s;
+  const sunindextype n = size(x);
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  sunindextype i = 0;
+  for (; i + 3 < n; i += 4) {
+    s0 += xd[i] * yd[i];
+    s1 += xd[i + 1] * yd[i + 1];
+    s2 += xd[i + 2] * yd[i + 2];
+    s3 += xd[i + 3] * yd[i + 3];
+  }
+  for (; i < n; ++i) s0 += xd[i] * yd[i];
+  return (s0 + s1) + (s2 + s3);
 }
 double maxNorm(N_Vector x) {
   const double* xd = data(x);
@@ -69,12 +78,22 @@ double maxNorm(N_Vector x) {
 double wSqrSum(N_Vector x, N_Vector w) {
   const double* xd = data(x);
   const double* wd = data(w);
-  double s = 0.0;
-  for (sunindextype i = 0, n = size(x); i < n; ++i) {
-    const double p = xd[i] * wd[i];
-    s += p * p;
+  const sunindextype n = size(x);
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  sunindextype i = 0;
+  for (; i + 3 < n; i += 4) {
+    const double p0 = xd[i] * wd[i], p1 = xd[i + 1] * wd[i + 1];
+    const double p2 = xd[i + 2] * wd[i + 2], p3 = xd[i + 3] * wd[i + 3];
+    s0 += p0 * p0;
+    s1 += p1 * p1;
+    s2 += p2 * p2;
+    s3 += p3 * p3;
   }
-  return s;
+  for (; i < n; ++i) {
+    const double p = xd[i] * wd[i];
+    s0 += p * p;
+  }
+  return (s0 + s1) + (s2 + s3);
 }
 double wSqrSumMask(N_Vector x, N_Vector w, N_Vector id) {
   const double* xd = data(x);

@@ -10,7 +10,8 @@
 // per step (docs/benchmarks.md). newFastSerial returns an ordinary serial vector (N_VNew_Serial:
 // same content, same N_VGetArrayPointer) with the arithmetic, reduction and fused operations
 // replaced by the loops of continuum/fast_nvector.cpp; clones inherit them (N_VCloneEmpty copies
-// the operation table). Results are those of the serial vector up to the summation order.
+// the operation table). Results are those of the serial vector up to the summation order (dot
+// products and norms use four partial sums).
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 

@@ -11,11 +11,10 @@
 
 #include <cvode/cvode.h>
 #include <fftw3.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "continuum/fast_nvector.hpp"
+#include "continuum/periodic_band.hpp"
 #include "continuum/stencil.hpp"
 #include "continuum/sundials_context.hpp"
 
@@ -62,7 +61,8 @@ struct SpectralData {
       : n(points), rho(timeScale), h(p.height / points), curve(*p.curve), gradient(p.gradient),
         constantKappa(p.gradient.form == KappaForm::kConstant), k(points / 2 + 1),
         k2(points / 2 + 1), fft(points), hat(points / 2 + 1), d1(points), d2(points), a(points),
-        kap(points), b(points), stencil(curve, gradient, h), gExt(points + 4), rows(points) {
+        kap(points), b(points), stencil(curve, gradient, h), gExt(points + 4), rows(points),
+        band(points, 4) {
     for (int m = 0; m <= n / 2; ++m) {
       const double km = 2.0 * std::numbers::pi * m / p.height;
       k2[m] = km * km;
@@ -84,8 +84,7 @@ struct SpectralData {
   StressStencil stencil;
   std::vector<double> gExt;
   std::vector<std::array<double, 5>> rows;
-  SUNMatrix pm = nullptr;
-  SUNLinearSolver klu = nullptr;
+  PeriodicBandSolver band;
   long precEvaluations = 0;
 
   // x (physical) -> dx, ddx (either may be null): exact derivatives of the interpolant.
@@ -200,37 +199,17 @@ struct SpectralData {
     ++precEvaluations;
   }
 
-  // P = I - gamma J_FD, J_FD = D2_FD (d s / d g) / rho, as CSC (band half-width 4).
+  // P = I - gamma J_FD, J_FD = D2_FD (d s / d g) / rho (periodic band of half-width 4).
   void assemble(double gamma) {
     static constexpr std::array<double, 5> kC = {-1.0, 16.0, -30.0, 16.0, -1.0};
     const double scale = gamma / (12.0 * h * h * rho);
-    std::vector<std::array<double, 9>> band(n);  // band[i][d + 4] = P[i][i + d]
-    for (auto& r : band) r.fill(0.0);
     for (int i = 0; i < n; ++i) {
-      band[i][4] = 1.0;
+      for (int d = -4; d <= 4; ++d) band.at(i, d) = d == 0 ? 1.0 : 0.0;
       for (int q = -2; q <= 2; ++q) {
         const auto& row = rows[((i + q) % n + n) % n];
-        for (int o = -2; o <= 2; ++o) band[i][q + o + 4] -= scale * kC[q + 2] * row[o + 2];
+        for (int o = -2; o <= 2; ++o) band.at(i, q + o) -= scale * kC[q + 2] * row[o + 2];
       }
     }
-    sunindextype* colptr = SUNSparseMatrix_IndexPointers(pm);
-    sunindextype* rowval = SUNSparseMatrix_IndexValues(pm);
-    double* val = SUNSparseMatrix_Data(pm);
-    sunindextype nz = 0;
-    for (int j = 0; j < n; ++j) {
-      colptr[j] = nz;
-      std::array<std::pair<int, double>, 9> entries;
-      for (int d = -4; d <= 4; ++d) {
-        const int i = ((j - d) % n + n) % n;
-        entries[d + 4] = {i, band[i][d + 4]};
-      }
-      std::sort(entries.begin(), entries.end());
-      for (const auto& [i, v] : entries) {
-        rowval[nz] = i;
-        val[nz++] = v;
-      }
-    }
-    colptr[n] = nz;
   }
 };
 
@@ -265,13 +244,13 @@ int spectralPrecSetup(sunrealtype, N_Vector y, N_Vector, sunbooleantype jok,
     *jcur = SUNFALSE;
   }
   d.assemble(gamma);
-  return SUNLinSolSetup(d.klu, d.pm) == 0 ? 0 : 1;
+  return d.band.factor() ? 0 : 1;
 }
 
 int spectralPrecSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype,
                       sunrealtype, int, void* data) {
-  auto& d = *static_cast<SpectralData*>(data);
-  return SUNLinSolSolve(d.klu, d.pm, z, r, 0.0) == 0 ? 0 : 1;
+  static_cast<SpectralData*>(data)->band.solve(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+  return 0;
 }
 
 void silentCvode(int, const char*, const char*, char*, void*) {}
@@ -326,11 +305,6 @@ TransientResult integrateMomentumSpectral(const SteadyProblem& problem, std::vec
   double* yv = N_VGetArrayPointer(y.get());
   std::copy(g0.begin(), g0.end(), yv);
 
-  detail::Matrix pm(SUNSparseMatrix(n, n, 9 * static_cast<sunindextype>(n), CSC_MAT, ctx));
-  detail::LinearSolver klu(SUNLinSol_KLU(y.get(), pm.get(), ctx));
-  detail::check(SUNLinSolInitialize(klu.get()), "SUNLinSolInitialize (KLU)");
-  d.pm = pm.get();
-  d.klu = klu.get();
   detail::LinearSolver gmres(SUNLinSol_SPGMR(y.get(), SUN_PREC_LEFT, 10, ctx));
 
   void* cv = CVodeCreate(CV_BDF, ctx);

@@ -7,12 +7,14 @@
 // is set to zero, so mean(g) is conserved to round-off. No dealiasing (the profiles are resolved;
 // the error falls geometrically with N).
 //
-// Time stepping: CVODE BDF, Newton with GMRES (SPGMR) on the exact Jacobian-vector product
-// (FFTs; linear tolerance 0.01 of the Newton one), left-preconditioned by I - gamma J_FD with J_FD the fourth-order finite-difference
-// Jacobian of the same operator on the same points (periodic band of half-width 4, factored by
-// KLU and refactored with the symbolic analysis reused). The preconditioned operator has its
-// eigenvalues in about [1, 3.4] at the highest modes (the ratio of the spectral to the
-// five-point symbol, squared), so GMRES needs a few iterations per Newton iteration.
+// Time stepping: CVODE BDF on optimized serial vectors (continuum/fast_nvector.hpp), Newton with
+// GMRES (SPGMR, linear tolerance 0.01 of the Newton one) on the exact Jacobian-vector product
+// (three FFTs), left-preconditioned by I - gamma J_FD, with J_FD the fourth-order
+// finite-difference Jacobian of the same operator on the same points (periodic band of
+// half-width 4, factored by KLU; later setups refactor with the symbolic analysis reused). The
+// preconditioner is exact up to the ratio of the spectral to the five-point symbol (at most
+// pi^2 / (16/3) ~ 1.85 per second derivative, at the Nyquist mode); measured on the benchmark
+// transient: about 3 GMRES iterations per Newton iteration.
 #include <vector>
 
 #include "continuum/steady.hpp"

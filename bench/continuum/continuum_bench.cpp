@@ -6,7 +6,8 @@
 //                 against a 40500-cell, rtol 1e-12 run (REFDIR/transient_reference.txt)
 //   transient-spectral  the same transient with the Fourier pseudo-spectral momentum form
 //                 (continuum/spectral.hpp), same reference (read from REFDIR if there)
-//   transient-one CELLS RTOL / spectral-one POINTS RTOL  one run, no reference (profiling)
+//   transient-one CELLS RTOL [T] / spectral-one POINTS RTOL [T]  one run to T (0.5), no
+//                 reference (profiling)
 // Optional ARGS 3, 4: the steady grid clustering B and width factor (SteadyOptions).
 // Each line: {"case", "clustering", "cells", "tolerance", "stress_error", "profile_error", "width_error",
 // "seconds"} with seconds the best of several repeats. The grids are odd divisors of the
@@ -272,7 +273,7 @@ void transientSpectral(const std::string& refDir) {
 }
 
 // One momentum-form run (no reference), for profiling: prints steps and time.
-void transientOne(int cells, double tol, bool spectral) {
+void transientOne(int cells, double tol, bool spectral, double endTime) {
   SteadyProblem p;
   p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
   p.gradient.kappa0 = 1e-2;
@@ -280,8 +281,8 @@ void transientOne(int cells, double tol, bool spectral) {
   p.rate = 2.0;
   const double w = std::sqrt(2.0 * p.gradient.kappa0);
   TransientOptions o;
-  o.endTime = 0.5;
-  o.outputTimes = {0.5};
+  o.endTime = endTime;
+  o.outputTimes = {endTime};
   o.keepSnapshots = false;
   o.relativeTolerance = tol;
   o.absoluteTolerance = tol * 1e-2;
@@ -309,7 +310,8 @@ int main(int argc, char** argv) {
   else if (mode == "transient") transient(refDir);
   else if (mode == "transient-spectral") transientSpectral(refDir);
   else if (mode == "transient-one" || mode == "spectral-one") {
-    transientOne(std::atoi(argv[2]), std::atof(argv[3]), mode == "spectral-one");
+    transientOne(std::atoi(argv[2]), std::atof(argv[3]), mode == "spectral-one",
+                 argc > 4 ? std::atof(argv[4]) : 0.5);
   }
   else {
     std::fprintf(stderr, "usage: continuum_bench steady-cubic|steady-bump|transient [REFDIR]\n");

@@ -46,6 +46,8 @@ def describe(r, cpp):
     else:
         grid = f'{r["nodes"]} nodes'
     prefix = {"spectral": "spectral, ", "fd": "FD, "}.get(kind, "")
+    if not cpp and kind:
+        prefix += "OpenBLAS, " if r.get("blas") == "openblas" else "reference BLAS, "
     return f'{r["seconds"] * 1e3:.3g} ms ({prefix}{grid}, tol {r["tolerance"]:g}, error {r["profile_error"]:.2g})', r["seconds"]
 
 
@@ -93,19 +95,30 @@ def main():
     cpp_sp = load(f"{out}/cpp_transient_spectral.jsonl", "rheoband")
     sci_fd = load(f"{out}/scipy_transient.jsonl", "scipy")
     sci_sp = load(f"{out}/scipy_transient_spectral.jsonl", "scipy")
-    for rows, kind in ((cpp_fd, "fd"), (cpp_sp, "spectral"), (sci_fd, "fd"), (sci_sp, "spectral")):
+    sci_fd_ob = load(f"{out}/scipy_transient_openblas.jsonl", "scipy")
+    sci_sp_ob = load(f"{out}/scipy_transient_spectral_openblas.jsonl", "scipy")
+    for rows, kind in ((cpp_fd, "fd"), (cpp_sp, "spectral"), (sci_fd, "fd"), (sci_sp, "spectral"),
+                       (sci_fd_ob, "fd"), (sci_sp_ob, "spectral")):
         for r in rows:
             r["kind"] = kind
+    for r in sci_fd_ob + sci_sp_ob:
+        r["blas"] = "openblas"
+    sci_fd_all, sci_sp_all = sci_fd + sci_fd_ob, sci_sp + sci_sp_ob
     for target in TARGETS:
-        row(TRANSIENT + ", fastest of each side", cpp_fd + cpp_sp, sci_fd + sci_sp, target)
+        row(TRANSIENT + ", fastest of each side", cpp_fd + cpp_sp, sci_fd_all + sci_sp_all, target)
     for target in TARGETS:
-        row("transient, both on the spectral discretization", cpp_sp, sci_sp, target)
+        row("transient, both on the spectral discretization", cpp_sp, sci_sp_all, target)
     for target in TARGETS:
-        row("transient, both on the fourth-order FD discretization", cpp_fd, sci_fd, target)
+        row("transient, both on the fourth-order FD discretization", cpp_fd, sci_fd_all, target)
+    if sci_sp_ob:
+        for target in TARGETS:
+            row("transient, spectral, scipy on Debian's default (reference) BLAS", cpp_sp, sci_sp, target)
     plot(axes[2], [(cpp_fd, "rheoband FD (CVODE + KLU)", "o"),
                    (cpp_sp, "rheoband spectral (CVODE + GMRES)", "D"),
                    (sci_fd, "scipy BDF, FD, sparse Jacobian", "s"),
-                   (sci_sp, "scipy BDF, spectral, dense Jacobian", "^")], TRANSIENT)
+                   (sci_sp, "scipy BDF, spectral, dense Jacobian", "^"),
+                   (sci_fd_ob, "scipy BDF, FD, sparse, OpenBLAS", "x"),
+                   (sci_sp_ob, "scipy BDF, spectral, dense, OpenBLAS", "v")], TRANSIENT)
     fig.tight_layout()
     fig.savefig(fig_path, dpi=120)
 

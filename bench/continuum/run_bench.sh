@@ -4,6 +4,11 @@
 # Writes bench/continuum/results/*.jsonl, then the table and docs/figures/continuum_speed.png.
 # With `transient`, only the transient sweeps run (the steady results are kept) — C++ and scipy
 # back to back, spectral pair first, then the finite-difference pair.
+# OPENBLAS_DIR=DIR (a directory holding OpenBLAS's libblas.so.3 and liblapack.so.3) runs the
+# scipy transient peers a second time on OpenBLAS (one thread), without touching the system's
+# BLAS: e.g. `apt-get download libopenblas0-pthread && dpkg-deb -x libopenblas0-pthread_*.deb x`
+# and DIR = x/usr/lib/x86_64-linux-gnu/openblas-pthread. numpy's default on Debian 12 is the
+# reference BLAS/LAPACK (libblas3, liblapack3), 4.6x slower for the dense LU of 256 unknowns.
 set -e
 BIN=${1:-build/release}/bench/continuum/continuum_bench
 OUT=bench/continuum/results
@@ -27,8 +32,18 @@ fi
 # The transient: the finite-difference reference (40500 cells, rtol 1e-12) is written by the
 # first C++ run; every other run reads it.
 rm -f $OUT/transient_reference.txt
+scipy_openblas() {
+  if [ -n "$OPENBLAS_DIR" ]; then
+    OPENBLAS_NUM_THREADS=1 LD_LIBRARY_PATH=$OPENBLAS_DIR \
+      /usr/bin/python3 bench/continuum/scipy_peer.py $1 $OUT > $OUT/$2
+  else
+    rm -f $OUT/$2
+  fi
+}
 $BIN transient-spectral $OUT > $OUT/cpp_transient_spectral.jsonl
 /usr/bin/python3 bench/continuum/scipy_peer.py transient-spectral $OUT > $OUT/scipy_transient_spectral.jsonl
+scipy_openblas transient-spectral scipy_transient_spectral_openblas.jsonl
 $BIN transient $OUT > $OUT/cpp_transient.jsonl
 /usr/bin/python3 bench/continuum/scipy_peer.py transient $OUT > $OUT/scipy_transient.jsonl
+scipy_openblas transient scipy_transient_openblas.jsonl
 /usr/bin/python3 bench/continuum/report.py $OUT docs/figures/continuum_speed.png

@@ -1,6 +1,7 @@
 // The Fourier pseudo-spectral momentum form (continuum/spectral.hpp): exact continuum dispersion
 // relation, spectral convergence, mean rate conserved to round-off, the exact steady tanh pair,
-// agreement with the finite-difference CVODE path; and the optimized N_Vector operations
+// agreement with the finite-difference CVODE path; its periodic band preconditioner solver
+// (continuum/periodic_band.hpp) against dense elimination; and the optimized N_Vector operations
 // (continuum/fast_nvector.hpp) against SUNDIALS' own serial ones.
 #include <gtest/gtest.h>
 
@@ -12,8 +13,10 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include "continuum/fast_nvector.hpp"
+#include "continuum/periodic_band.hpp"
 #include "continuum/sundials_context.hpp"
 #include "continuum/spectral.hpp"
 #include "continuum/steady.hpp"
@@ -168,6 +171,64 @@ TEST(Spectral, AgreesWithTheFiniteDifferencePath) {
 TEST(Spectral, RejectsTooFewPoints) {
   EXPECT_THROW(integrateMomentumSpectral(cubic(1e-2, 10.0, 2.0), std::vector<double>(8, 2.0), {}),
                std::invalid_argument);
+}
+
+// Dense Gaussian elimination with partial pivoting, the independent check of the band solver.
+std::vector<double> denseSolve(std::vector<std::vector<double>> a, std::vector<double> b) {
+  const int n = static_cast<int>(b.size());
+  for (int k = 0; k < n; ++k) {
+    int piv = k;
+    for (int r = k + 1; r < n; ++r) {
+      if (std::abs(a[r][k]) > std::abs(a[piv][k])) piv = r;
+    }
+    std::swap(a[k], a[piv]);
+    std::swap(b[k], b[piv]);
+    for (int r = k + 1; r < n; ++r) {
+      const double f = a[r][k] / a[k][k];
+      for (int c = k; c < n; ++c) a[r][c] -= f * a[k][c];
+      b[r] -= f * b[k];
+    }
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    for (int c = k + 1; c < n; ++c) b[k] -= a[k][c] * b[c];
+    b[k] /= a[k][k];
+  }
+  return b;
+}
+
+TEST(PeriodicBand, SolvesLikeDenseEliminationWithPivoting) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // p = 4 (the register-window path used by the spectral preconditioner) and p = 2 (generic);
+  // diagonal weights 10 (dominant) and 0.05 (the band LU must interchange rows).
+  for (const auto& [n, p, diag] : {std::tuple{13, 4, 10.0}, std::tuple{40, 4, 0.05},
+                                   std::tuple{217, 4, 0.05}, std::tuple{9, 2, 0.05},
+                                   std::tuple{64, 2, 10.0}}) {
+    PeriodicBandSolver solver(n, p);
+    std::vector<std::vector<double>> dense(n, std::vector<double>(n, 0.0));
+    for (int i = 0; i < n; ++i) {
+      for (int d = -p; d <= p; ++d) {
+        const double v = u(rng) + (d == 0 ? diag : 0.0);
+        solver.at(i, d) = v;
+        dense[i][((i + d) % n + n) % n] = v;
+      }
+    }
+    ASSERT_TRUE(solver.factor());
+    std::vector<double> b(n), x(n);
+    for (double& v : b) v = u(rng);
+    solver.solve(b.data(), x.data());
+    const auto ref = denseSolve(dense, b);
+    double scale = 0.0, diff = 0.0;
+    for (int i = 0; i < n; ++i) {
+      scale = std::max(scale, std::abs(ref[i]));
+      diff = std::max(diff, std::abs(x[i] - ref[i]));
+    }
+    EXPECT_LT(diff, 1e-11 * scale) << "n " << n << " p " << p << " diag " << diag;
+    // In place gives the same answer.
+    solver.solve(b.data(), b.data());
+    for (int i = 0; i < n; ++i) EXPECT_EQ(b[i], x[i]);
+  }
+  EXPECT_THROW(PeriodicBandSolver(12, 4), std::invalid_argument);
 }
 
 TEST(FastVector, MatchesTheSerialOperations) {
