@@ -9,6 +9,13 @@ add_library(rheoband_coupling
   hdf5_output.cpp
   summary.cpp
 )
+# The default scenes are the example files, compiled in (one source; coupling/default_scenes.hpp).
+file(READ ${PROJECT_SOURCE_DIR}/examples/shear_default.toml RHEOBAND_SHEAR_DEFAULT_SCENE)
+file(READ ${PROJECT_SOURCE_DIR}/examples/pipeline_default.toml RHEOBAND_PIPELINE_DEFAULT_SCENE)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/examples/shear_default.toml ${PROJECT_SOURCE_DIR}/examples/pipeline_default.toml)
+configure_file(default_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scenes.cpp @ONLY)
+target_sources(rheoband_coupling PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_scenes.cpp)
 target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_continuum
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen fmt::fmt

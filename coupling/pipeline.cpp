@@ -12,6 +12,7 @@
 #include "continuum/steady.hpp"
 #include "coupling/band.hpp"
 #include "coupling/continuum_scene.hpp"
+#include "coupling/default_scenes.hpp"
 #include "coupling/flowcurve.hpp"
 #include "coupling/particle_scene.hpp"
 #include "particle/system_params.hpp"
@@ -158,35 +159,7 @@ Json compareRuns(const Json& prediction, const Json& band) {
   return rows;
 }
 
-const char* defaultPipelineScene() {
-  return R"(# rheoband default pipeline: weakly attractive disks at phi = 0.70 (docs/pipeline.md).
-# u = 0.05 puts the attraction time tau_a ~ 1/u at rates ~1e-3 instead of the paper's ~1e-5;
-# b = 0.5 makes the non-monotonicity stronger than the paper's b = 2.
-[system]
-n = 1000
-phi = 0.70
-u = 0.05
-damping = 0.5
-seed = 1
-
-[integrator]
-dt = 0.05
-
-[shear]
-rates = [3e-4, 6e-4, 1e-3, 1.5e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2]
-transient_strain = 2.0
-measure_strain = 5.0
-
-[flowcurve]
-seeds = 2
-
-[band]
-n = 8000
-rates = [8e-4, 1.5e-3]
-transient_strain = 2.0
-measure_strain = 8.0
-)";
-}
+const char* defaultPipelineScene() { return kPipelineDefaultScene; }
 
 Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   namespace fs = std::filesystem;

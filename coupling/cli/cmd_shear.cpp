@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/default_scenes.hpp"
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
@@ -18,31 +19,13 @@ namespace rheoband::cli {
 
 namespace {
 
-// Finishes in seconds on one core: a small attractive system at phi = 0.75.
-constexpr const char* kDefaultShearScene = R"(# rheoband default steady-shear scene
-[system]
-n = 1000
-phi = 0.75
-u = 0.02
-damping = 2.0
-seed = 1
-
-[integrator]
-dt = 0.02
-
-[shear]
-rate = 1e-3
-transient_strain = 1.0
-measure_strain = 2.0
-)";
-
 struct ShearCommand {
   CommonOptions common;
   bool fresh = false;
 };
 
 void runShearCommand(const ShearCommand& cmd) {
-  const coupling::Scene scene = loadScene(cmd.common, kDefaultShearScene);
+  const coupling::Scene scene = loadScene(cmd.common, coupling::kShearDefaultScene);
   const coupling::ParticleScene ps = coupling::readParticleScene(scene, false);
   if (ps.integrator.threads > 0) omp_set_num_threads(ps.integrator.threads);
   const std::filesystem::path out(cmd.common.out);
