@@ -11,10 +11,10 @@
 // GMRES (SPGMR, linear tolerance 0.01 of the Newton one) on the exact Jacobian-vector product
 // (three FFTs), left-preconditioned by I - gamma J_FD, with J_FD the fourth-order
 // finite-difference Jacobian of the same operator on the same points (periodic band of
-// half-width 4, factored by KLU; later setups refactor with the symbolic analysis reused). The
-// preconditioner is exact up to the ratio of the spectral to the five-point symbol (at most
-// pi^2 / (16/3) ~ 1.85 per second derivative, at the Nyquist mode); measured on the benchmark
-// transient: about 3 GMRES iterations per Newton iteration.
+// half-width 4, continuum/periodic_band.hpp). The preconditioner is exact up to the ratio of the
+// spectral to the five-point symbol (at most pi^2 / (16/3) ~ 1.85 per second derivative, at the
+// Nyquist mode); measured on the benchmark transient: 2.5 to 3 GMRES iterations per Newton
+// iteration.
 #include <vector>
 
 #include "continuum/steady.hpp"

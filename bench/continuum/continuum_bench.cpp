@@ -247,9 +247,12 @@ void transientSpectral(const std::string& refDir) {
   o.endTime = 0.5;
   o.outputTimes = {0.5};
   o.keepSnapshots = false;
-  for (int cells : {108, 180, 216, 240, 256, 270, 300, 324, 500, 540, 900, 1500}) {
-    for (double tol : {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11}) {
-      if (cells == 1500 && tol != 1e-11) continue;
+  // Tolerances in steps of about 2 (both peers use the same list): at a decade spacing the
+  // cheapest point below a target error is a matter of luck.
+  for (int cells : {108, 180, 200, 216, 240, 256, 270, 300, 324, 360, 400, 540, 900, 1500}) {
+    for (double tol : {1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9,
+                       1e-9, 1e-10, 1e-11}) {
+      if (cells >= 900 && tol > 1e-9) continue;
       TransientOptions oc = o;
       oc.relativeTolerance = tol;
       oc.absoluteTolerance = tol * 1e-2;

@@ -190,8 +190,9 @@ def periodic_lagrange6(ref, height, y):
     return out
 
 
-def transient_spectral(refdir, grids=(108, 180, 216, 240, 256, 270, 300, 324, 500, 540, 900),
-                       tols=(1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)):
+def transient_spectral(refdir, grids=(108, 180, 200, 216, 240, 256, 270, 300, 324, 360, 400, 540),
+                       tols=(1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9,
+                             2e-9, 1e-9, 1e-10)):
     """The same Fourier pseudo-spectral discretization as continuum/spectral.cpp (g at the
     points, exact derivatives of the trigonometric interpolant, mean mode of the right-hand side
     zero), solve_ivp(method="BDF") with the analytic dense Jacobian D2 (diag sigma' - kappa D2) / rho
