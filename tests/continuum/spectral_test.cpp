@@ -168,6 +168,53 @@ TEST(Spectral, AgreesWithTheFiniteDifferencePath) {
   EXPECT_GT(d900 / d2700, 9.0) << d900 << " " << d2700;
 }
 
+TEST(Spectral, StressesOfATrigonometricProfileAreExactForEveryKappaForm) {
+  // g = 2 + 0.5 sin(q y) + 0.2 cos(2 q y): its derivatives are known in closed form, and the
+  // spectral ones are exact (to round-off) once N resolves the products' modes.
+  const double height = 10.0, q = 2.0 * kPi / height;
+  for (KappaForm form : {KappaForm::kConstant, KappaForm::kDhont, KappaForm::kDivergence}) {
+    auto p = cubic(1e-2, height, 2.0);
+    p.gradient.form = form;
+    p.gradient.kappaSlope = 0.5;
+    const int n = 64;
+    std::vector<double> g(n);
+    std::vector<double> exact(n);
+    for (int i = 0; i < n; ++i) {
+      const double y = (i + 0.5) * height / n;
+      g[i] = 2.0 + 0.5 * std::sin(q * y) + 0.2 * std::cos(2 * q * y);
+      const double gy = 0.5 * q * std::cos(q * y) - 0.4 * q * std::sin(2 * q * y);
+      const double gyy = -0.5 * q * q * std::sin(q * y) - 0.8 * q * q * std::cos(2 * q * y);
+      exact[i] = p.curve->stress(g[i]) - p.gradient.kappa(g[i]) * gyy;
+      if (form == KappaForm::kDivergence) exact[i] -= p.gradient.kappaPrime(g[i]) * gy * gy;
+    }
+    const auto s = spectralStresses(p, g);
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(s[i], exact[i], 1e-13) << kappaFormName(form) << i;
+  }
+}
+
+TEST(Spectral, NonConstantKappaFormsAgreeWithTheFiniteDifferencePath) {
+  // The kappa(g) forms go through the generic right-hand side and Jacobian-vector product.
+  const double height = 10.0, w = std::sqrt(2.0 * 1e-2);
+  for (KappaForm form : {KappaForm::kDhont, KappaForm::kDivergence}) {
+    auto p = cubic(1e-2, height, 2.0);
+    p.gradient.form = form;
+    p.gradient.kappaSlope = 0.5;
+    TransientOptions o;
+    o.endTime = 0.2;
+    o.outputTimes = {0.2};
+    o.keepSnapshots = false;
+    o.relativeTolerance = 1e-10;
+    o.absoluteTolerance = 1e-12;
+    const auto spectral = integrateMomentumSpectral(p, distortedPair(300, height, w), o);
+    ASSERT_TRUE(spectral.message.empty()) << spectral.message;
+    const auto fd = integrateMomentum(p, distortedPair(2700, height, w), o);
+    EXPECT_LT(distance(spectral.g, fd.g), 1e-6) << kappaFormName(form);
+    for (double m : spectral.meanRate) {
+      EXPECT_NEAR(m, spectral.meanRate.front(), 64.0 * std::numeric_limits<double>::epsilon() * 2.0);
+    }
+  }
+}
+
 TEST(Spectral, RejectsTooFewPoints) {
   EXPECT_THROW(integrateMomentumSpectral(cubic(1e-2, 10.0, 2.0), std::vector<double>(8, 2.0), {}),
                std::invalid_argument);
