@@ -13,9 +13,11 @@ add_library(rheoband_particle
 target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX HDF5::HDF5
   PRIVATE rheoband_warnings fmt::fmt)
-# Only the engine: GCC 12 warns falsely inside its AVX-512 headers when Eigen code is built so.
+# Only the engine's loops (not the observables of this target): GCC 12 warns falsely inside its
+# AVX-512 headers when Eigen code is built so.
 if(RHEOBAND_NATIVE)
-  target_compile_options(rheoband_particle PRIVATE -march=native)
+  set_source_files_properties(simulation.cpp neighbor_list.cpp initial_state.cpp shear_run.cpp
+    PROPERTIES COMPILE_OPTIONS -march=native)
 endif()
 # Observables of structure, dynamics and bands live in their own folder.
 option(RHEOBAND_OBSERVABLES "Build the observables folder" ON)

@@ -17,7 +17,7 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
   double maxD2 = 0.0;
 #pragma omp parallel for reduction(max : maxD2) schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = s.x[i] + s.unwrapX[i] - refX_[i];
+    const double dx = s.x[i] + shiftX_[i] - refX_[i];
     const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
     maxD2 = std::max(maxD2, dx * dx + dy * dy);
   }
@@ -124,8 +124,9 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   buildPairs(n);
   refX_.resize(n);
   refY_.resize(n);
+  shiftX_.assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    refX_[i] = s.x[i] + s.unwrapX[i];
+    refX_[i] = s.x[i];
     refY_[i] = s.y[i] + s.unwrapY[i];
   }
   refOffset_ = box.offset();

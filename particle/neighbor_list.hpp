@@ -31,9 +31,14 @@ class NeighborList {
   // The same rule, given the largest squared displacement since the build (the integrator
   // measures it while it moves the particles, saving a pass).
   bool needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const;
-  // Unwrapped positions at the last build; null before the first build.
+  // Displacements since the build are measured in the cell frame: x + cellShiftX - referenceX
+  // and y + unwrapY - referenceY, where cellShiftX (zeroed at each build, kept up to date by the
+  // integrator) undoes the x wraps and Lees-Edwards shifts of the remap. This is not the
+  // unwrapped x of the sheared plane (state.unwrapX), which also carries the velocity jump of a
+  // particle that crossed: that would count streaming as displacement. Null before a build.
   const double* referenceX() const { return valid_ ? refX_.data() : nullptr; }
   const double* referenceY() const { return valid_ ? refY_.data() : nullptr; }
+  double* cellShiftX() { return valid_ ? shiftX_.data() : nullptr; }
   std::size_t referenceSize() const { return refX_.size(); }
   // Builds the list; reorders the particle arrays by cell first when `reorder` is true.
   void build(ParticleState& s, const LeesEdwardsBox& box, bool reorder);
@@ -66,8 +71,8 @@ class NeighborList {
   std::vector<std::int32_t> counts_;
   std::vector<std::int32_t> neighbors_;
   std::vector<std::int32_t> pairFirst_, pairSecond_, pairStart_, incident_;
-  // reference (unwrapped) positions and image offset of the last build
-  std::vector<double> refX_, refY_;
+  // reference positions (cell frame) and image offset of the last build
+  std::vector<double> refX_, refY_, shiftX_;
   double refOffset_ = 0.0;
   bool valid_ = false;
   long long builds_ = 0;

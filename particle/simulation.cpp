@@ -100,9 +100,11 @@ double Simulation::driftAndRemap() {
   const double* __restrict pfy = s.fy.data();
   // displacement since the last list build, for the rebuild rule (no reference yet: rebuild)
   const bool measure = list_.referenceX() != nullptr && list_.referenceSize() == n;
-  std::vector<double> noReference(measure ? 0 : n, 0.0);  // before the first build only
+  std::vector<double> noReference(measure ? 0 : 2 * n, 0.0);  // before the first build only
   const double* __restrict refX = measure ? list_.referenceX() : noReference.data();
   const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
+  double* __restrict cellShift = measure ? list_.cellShiftX() : noReference.data() + n;
+  const double invLength = 1.0 / length, jumpDt = jump * dt;
   double maxD2 = 0.0;
   int escaped = 0;
 #pragma omp parallel num_threads(engineThreads(n)) reduction(| : escaped) reduction(max : maxD2)
@@ -121,6 +123,9 @@ double Simulation::driftAndRemap() {
       const double x0 = x;
       // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
       // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
+      // net crossings of y so far: in the sheared plane the particle streams faster than its
+      // image in the cell by that many velocity jumps
+      const double images = std::nearbyint(uy[i] * invLength);
       const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
       y -= crossed * length;
       x -= crossed * offset;
@@ -130,12 +135,13 @@ double Simulation::driftAndRemap() {
       x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
       // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
       escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-      ux[i] += x0 - x;
+      cellShift[i] += x0 - x;
+      ux[i] += (x0 - x) + images * jumpDt;
       px[i] = x;
       py[i] = y;
       pvx[i] = vxHalf - crossed * jump;
       pvy[i] = vy;
-      const double dx = x + ux[i] - refX[i], dy = y + uy[i] - refY[i];
+      const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
       maxD2 = std::max(maxD2, dx * dx + dy * dy);
     }
   }

@@ -104,6 +104,11 @@ TEST(LeesEdwards, CrossingKeepsThePeculiarVelocityAndTheUnwrappedPath) {
   // the unwrapped path is continuous: x + unwrapX moves by vx dt
   EXPECT_NEAR(s.x[0] + s.unwrapX[0], xuBefore + vxBefore * dt, 1e-12);
   EXPECT_NEAR(s.y[0] + s.unwrapY[0], yuBefore + 0.5 * dt, 1e-12);
+  // and stays the free flight of the sheared plane after the crossing: the image in the cell is
+  // slower by rate * L, the particle in the plane is not (10 more steps)
+  for (int k = 0; k < 10; ++k) sim.step();
+  EXPECT_NEAR(s.x[0] + s.unwrapX[0], xuBefore + 11 * vxBefore * dt, 1e-11);
+  EXPECT_NEAR(s.y[0] + s.unwrapY[0], yuBefore + 11 * 0.5 * dt, 1e-11);
 }
 
 TEST(LeesEdwards, UnwrappedCoordinatesDoNotDependOnTheOffsetWrapping) {
