@@ -25,7 +25,8 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
 }
 
 bool NeighborList::needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const {
-  return !valid_ || 2.0 * std::sqrt(maxDisplacement2) + std::abs(box.offset() - refOffset_) >= skin_;
+  return !valid_ || 2.0 * std::sqrt(maxDisplacement2) >= skin_ ||
+         std::abs(box.offset() - refOffset_) >= offsetSlack_;
 }
 
 void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box) {
@@ -38,6 +39,20 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   cellOf_.resize(n);
   if (cellsX_ < 3 || cellsY_ < 3) {  // small box: one cell, all pairs
     cellsX_ = cellsY_ = 1;
+  }
+  // Pairs of the two edge rows of cells (the only ones whose minimum image can cross the y
+  // boundary before the next build) are kept up to an extra x distance: the image offset may
+  // move by that much before a rebuild. One more cell column in x covers one cell width.
+  const double cellWidth = length / cellsX_;
+  if (cellsX_ == 1) {
+    edgeReachX_ = 0;
+    offsetSlack_ = rList;  // every pair is tested anyway
+  } else if (cellsX_ >= 5) {
+    edgeReachX_ = 2;
+    offsetSlack_ = cellWidth;
+  } else {
+    edgeReachX_ = 1;
+    offsetSlack_ = cellWidth - rList * std::sqrt(1.25);
   }
   const double tilt = box.wrappedOffset() / length;
   const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
@@ -95,10 +110,14 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
       std::int32_t* out = &neighbors_[i * stride_];
       std::size_t found = 0;
       const int reach = (cellsX_ == 1) ? 0 : 1;
+      const bool edgeI = isEdgeRow(cy);
+      const int reachX = edgeI ? edgeReachX_ : reach;
       for (int oy = -reach; oy <= reach; ++oy) {
         // Across the y boundary the sheared frame is periodic with no extra shift.
         const int ny = (cy + oy + cellsY_) % cellsY_;
-        for (int ox = -reach; ox <= reach; ++ox) {
+        // pairs within the edge rows: the image offset may move by offsetSlack_ in x
+        const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
+        for (int ox = -reachX; ox <= reachX; ++ox) {
           const int nx = (cx + ox + cellsX_) % cellsX_;
           const int c = ny * cellsX_ + nx;
           for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
@@ -106,7 +125,8 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
             if (j == i) continue;
             const auto mi = box.minimumImage(xi - s.x[j], yi - s.y[j]);
             const double rl = 0.5 * (di + s.diameter[j]) * cutoffFactor_ + skin_;
-            if (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl) {
+            const double dx = std::max(0.0, std::abs(mi.dx) - slack);
+            if (dx * dx + mi.dy * mi.dy < rl * rl) {
               if (found < stride_) out[found] = static_cast<std::int32_t>(j);
               ++found;
             }

@@ -9,10 +9,13 @@
 // the one on i) whatever the thread count, the memory order of the particles or the step at
 // which the list was built: runs, restarts and thread counts agree bit for bit.
 //
-// Rebuild rule: a pair missing from the list is farther than r_cut + skin at the build; since
-// then its separation shrank by at most 2 * max displacement + |change of the image offset|
-// (pairs across the y boundary feel the offset). The list is rebuilt before that sum reaches
-// the skin.
+// Rebuild rule: a pair missing from the list was farther than r_cut + skin at the build; since
+// then its separation shrank by at most 2 * max displacement, plus, for pairs whose minimum
+// image crosses the y boundary, the change of the image offset. Those pairs can only lie in the
+// two edge rows of cells, where the list keeps pairs up to an extra x distance (the offset
+// slack, one cell width). The list is rebuilt when 2 * max displacement reaches the skin or the
+// offset has moved by the slack: in a large sheared box (offset speed rate * L) the offset no
+// longer forces a rebuild every skin / (rate L dt) steps.
 #include <cstdint>
 #include <vector>
 
@@ -57,6 +60,8 @@ class NeighborList {
   const std::int32_t* incidentRow(std::size_t k) const { return &incident_[k * counts_.size()]; }
   std::int32_t maxCount() const { return maxCount_; }
   long long builds() const { return builds_; }
+  // x distance by which the image offset may move before a rebuild (see the rebuild rule)
+  double offsetSlack() const { return offsetSlack_; }
   std::size_t memoryBytes() const;
 
  private:
@@ -78,6 +83,9 @@ class NeighborList {
   long long builds_ = 0;
   // cells in the sheared frame: s = x - t y (t = wrapped offset / L), wrapped into [0, L)
   int cellsX_ = 0, cellsY_ = 0;
+  int edgeReachX_ = 1;        // cell columns searched in x from an edge row
+  double offsetSlack_ = 0.0;  // extra x distance kept for edge-row pairs
+  bool isEdgeRow(int cy) const { return cy == 0 || cy == cellsY_ - 1; }
   std::vector<std::int32_t> cellOf_, cellStart_, cellParticles_;
 };
 
