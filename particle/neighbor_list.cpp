@@ -168,6 +168,12 @@ void NeighborList::buildPairs(std::size_t n) {
   pairFirst_.resize(pairs);
   pairSecond_.resize(pairs);
   maxCount_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
+  blockRows_.resize((n + kBlock - 1) / kBlock);
+  for (std::size_t b = 0; b < blockRows_.size(); ++b) {
+    const auto begin = counts_.begin() + static_cast<std::ptrdiff_t>(b * kBlock);
+    const auto end = counts_.begin() + static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * kBlock));
+    blockRows_[b] = *std::max_element(begin, end);
+  }
   incident_.assign(static_cast<std::size_t>(maxCount_) * n, static_cast<std::int32_t>(2 * pairs));
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {

@@ -59,6 +59,10 @@ class NeighborList {
   // maxCount() rows; entries k >= count(i) are 2 pairCount(), a padding pair of zero force.
   const std::int32_t* incidentRow(std::size_t k) const { return &incident_[k * counts_.size()]; }
   std::int32_t maxCount() const { return maxCount_; }
+  // Particles are summed in blocks of kBlock (memory order, i.e. by cell); the rows a block
+  // needs is the largest count in it (edge-row particles, with more pairs, sit in few blocks).
+  static constexpr std::size_t kBlock = 256;
+  std::int32_t blockRows(std::size_t block) const { return blockRows_[block]; }
   long long builds() const { return builds_; }
   // x distance by which the image offset may move before a rebuild (see the rebuild rule)
   double offsetSlack() const { return offsetSlack_; }
@@ -73,6 +77,7 @@ class NeighborList {
   double skin_;
   std::size_t stride_ = 16;
   std::int32_t maxCount_ = 0;
+  std::vector<std::int32_t> blockRows_;
   std::vector<std::int32_t> counts_;
   std::vector<std::int32_t> neighbors_;
   std::vector<std::int32_t> pairFirst_, pairSecond_, pairStart_, incident_;

@@ -153,14 +153,14 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   // the order of its neighbours' ids. The padding pair adds +0.
   const double* __restrict bfx = buffer.fx.data();
   const double* __restrict bfy = buffer.fy.data();
-  const std::int32_t rows = list.maxCount();
-  constexpr std::size_t kBlock = 256;
+  constexpr std::size_t kBlock = NeighborList::kBlock;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   bool nonFinite = false;
 #pragma omp parallel for schedule(static) reduction(|| : nonFinite) num_threads(engineThreads(n))
   for (std::size_t blk = 0; blk < blocks; ++blk) {
     const std::size_t i0 = blk * kBlock, len = std::min(kBlock, n - i0);
     double fx[kBlock] = {}, fy[kBlock] = {};
+    const std::int32_t rows = list.blockRows(blk);
     for (std::int32_t k = 0; k < rows; ++k) {
       const std::int32_t* __restrict code = list.incidentRow(static_cast<std::size_t>(k)) + i0;
 #pragma omp simd
