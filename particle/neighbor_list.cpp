@@ -56,6 +56,7 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   }
   const double tilt = box.wrappedOffset() / length;
   const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     double sx = s.x[i] - tilt * s.y[i];
     if (sx < 0) sx += length;
@@ -80,6 +81,7 @@ void NeighborList::reorderByCell(ParticleState& s) {
   const std::size_t n = s.size();
   auto permute = [&](auto& a) {
     auto copy = a;
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
     for (std::size_t k = 0; k < n; ++k) a[k] = copy[cellParticles_[k]];
   };
   for (auto* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.unwrapX, &s.unwrapY, &s.diameter}) {
@@ -145,6 +147,7 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   refX_.resize(n);
   refY_.resize(n);
   shiftX_.assign(n, 0.0);
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     refX_[i] = s.x[i];
     refY_[i] = s.y[i] + s.unwrapY[i];
@@ -169,6 +172,7 @@ void NeighborList::buildPairs(std::size_t n) {
   pairSecond_.resize(pairs);
   maxCount_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
   blockRows_.resize((n + kBlock - 1) / kBlock);
+#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t b = 0; b < blockRows_.size(); ++b) {
     const auto begin = counts_.begin() + static_cast<std::ptrdiff_t>(b * kBlock);
     const auto end = counts_.begin() + static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * kBlock));

@@ -25,18 +25,21 @@ inline int engineThreads(std::size_t particles) {
   return std::min(omp_get_max_threads(), byWork);
 }
 
-// Idle OpenMP threads should sleep, not spin: on a 2-core machine a spinning idle thread
-// steals the core that the other rate of a flow curve (or another program) is using. libgomp
-// reads OMP_WAIT_POLICY once, before main, so a program that wants passive waiting sets it and
-// restarts itself; a user's own setting is kept. Call first thing in main.
-inline void ensurePassiveOpenMPWaiting(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
-  setenv("OMP_WAIT_POLICY", "passive", 1);
+// Idle OpenMP threads spin only briefly (GOMP_SPINCOUNT = 30000, some tens of microseconds)
+// and then sleep. Spinning forever (libgomp's default) steals the other core from the other rate
+// of a flow curve or another program on a 2-core machine; sleeping at once (passive waiting)
+// costs a wake-up at each of the few parallel loops of a step (measured at N = 2e4, 2 threads:
+// 16.3 ns per particle-step passive, 13.2 with the short spin, 13.2 fully active). libgomp reads
+// its settings once, before main, so the program sets the variable and restarts itself; a
+// user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is kept. Call first thing in main.
+inline void ensureShortOpenMPSpin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  setenv("GOMP_SPINCOUNT", "30000", 1);
   char self[4096];
   const ssize_t length = readlink("/proc/self/exe", self, sizeof(self) - 1);
   if (length <= 0) return;
   self[length] = '\0';
-  execv(self, argv);  // returns only on failure: then run on with spinning threads
+  execv(self, argv);  // returns only on failure: then run on with libgomp's default
 }
 
 }  // namespace rheoband::particle

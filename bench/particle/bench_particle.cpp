@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   double u = 2e-4;
   double skin = IntegratorParams{}.skin;
   long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
-  ensurePassiveOpenMPWaiting(argv);  // as the rheoband program
+  ensureShortOpenMPSpin(argv);  // as the rheoband program
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--threads" && a + 1 < argc) {
