@@ -17,6 +17,7 @@
 #include "continuum/periodic_band.hpp"
 #include "continuum/stencil.hpp"
 #include "continuum/sundials_context.hpp"
+#include "continuum/transient_output.hpp"
 
 namespace rheoband::continuum {
 
@@ -255,23 +256,6 @@ int spectralPrecSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, s
 
 void silentCvode(int, const char*, const char*, char*, void*) {}
 
-double stressScale(const SteadyProblem& p, const std::vector<double>& g) {
-  const auto [mn, mx] = std::minmax_element(g.begin(), g.end());
-  double scale = std::abs(p.curve->stress(0.5 * (*mn + *mx)));
-  if (auto band = equalAreaPair(*p.curve, p.gradient, p.rate)) {
-    scale = std::max(scale, p.curve->stress(band->spinodalLow) - p.curve->stress(band->spinodalHigh));
-  }
-  return std::max(scale, 1e-300);
-}
-
-std::vector<double> defaultOutputTimes(const TransientOptions& o) {
-  if (!o.outputTimes.empty()) return o.outputTimes;
-  std::vector<double> t;
-  const double t0 = o.endTime * 1e-4;
-  for (int k = 0; k < 64; ++k) t.push_back(t0 * std::pow(o.endTime / t0, k / 63.0));
-  return t;
-}
-
 }  // namespace
 
 std::vector<double> spectralStresses(const SteadyProblem& problem, const std::vector<double>& g) {
@@ -296,7 +280,7 @@ TransientResult integrateMomentumSpectral(const SteadyProblem& problem, std::vec
   p.rate = mean0;
   validateProblem(p);
   SpectralData d(p, n, o.timeScale);
-  const double sScale = stressScale(p, g0);
+  const double sScale = transientStressScale(p, g0);
   const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
   const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
 
@@ -345,21 +329,9 @@ TransientResult integrateMomentumSpectral(const SteadyProblem& problem, std::vec
     r.residual.push_back(res / sScale);
     if (o.keepSnapshots) r.snapshots.emplace_back(yv, yv + n);
   };
-  record(0.0);
-  for (double tout : defaultOutputTimes(o)) {
-    if (tout <= 0.0 || tout > o.endTime) continue;
-    double t = 0.0;
-    const int flag = CVode(cv, tout, y.get(), &t, CV_NORMAL);
-    if (flag < 0) {
-      r.message = "CVODE failed with flag " + std::to_string(flag) + " at t = " + std::to_string(t);
-      break;
-    }
-    record(t);
-    if (o.steadyTolerance > 0.0 && r.residual.back() < o.steadyTolerance) {
-      r.reachedSteady = true;
-      break;
-    }
-  }
+  advanceThroughOutputs(
+      o, "CVODE", [&](double tout, double& t) { return CVode(cv, tout, y.get(), &t, CV_NORMAL); },
+      record, r);
   long steps = 0, fe = 0, li = 0;
   CVodeGetNumSteps(cv, &steps);
   CVodeGetNumRhsEvals(cv, &fe);

@@ -17,6 +17,7 @@
 #include "continuum/fast_nvector.hpp"
 #include "continuum/stencil.hpp"
 #include "continuum/sundials_context.hpp"
+#include "continuum/transient_output.hpp"
 
 namespace rheoband::continuum {
 
@@ -49,23 +50,6 @@ struct Periodic {
     return r / scale;
   }
 };
-
-std::vector<double> defaultTimes(const TransientOptions& o) {
-  if (!o.outputTimes.empty()) return o.outputTimes;
-  std::vector<double> t;
-  const double t0 = o.endTime * 1e-4;
-  for (int k = 0; k < 64; ++k) t.push_back(t0 * std::pow(o.endTime / t0, k / 63.0));
-  return t;
-}
-
-double stressScaleOf(const SteadyProblem& p, const std::vector<double>& g) {
-  const auto [mn, mx] = std::minmax_element(g.begin(), g.end());
-  double scale = std::abs(p.curve->stress(0.5 * (*mn + *mx)));
-  if (auto b = equalAreaPair(*p.curve, p.gradient, p.rate)) {
-    scale = std::max(scale, p.curve->stress(b->spinodalLow) - p.curve->stress(b->spinodalHigh));
-  }
-  return std::max(scale, 1e-300);
-}
 
 void checkCells(const std::vector<double>& g0) {
   if (g0.size() < 8) {
@@ -223,7 +207,7 @@ TransientResult relaxConstrained(const SteadyProblem& problem, std::vector<doubl
   d.tau = o.timeScale;
   d.imposed = o.imposedStress;
   d.rows.resize(n);
-  const double sScale = stressScaleOf(p, g0);
+  const double sScale = transientStressScale(p, g0);
   const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
   const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
 
@@ -279,21 +263,10 @@ TransientResult relaxConstrained(const SteadyProblem& problem, std::vector<doubl
     r.residual.push_back(d.per.residual(y[n], sScale));
     if (o.keepSnapshots) r.snapshots.emplace_back(y, y + n);
   };
-  record(0.0);
-  for (double tout : defaultTimes(o)) {
-    if (tout <= 0.0 || tout > o.endTime) continue;
-    double t = 0.0;
-    const int flag = IDASolve(ida, tout, &t, yy.get(), yp.get(), IDA_NORMAL);
-    if (flag < 0) {
-      r.message = "IDA failed with flag " + std::to_string(flag) + " at t = " + std::to_string(t);
-      break;
-    }
-    record(t);
-    if (o.steadyTolerance > 0.0 && r.residual.back() < o.steadyTolerance) {
-      r.reachedSteady = true;
-      break;
-    }
-  }
+  advanceThroughOutputs(
+      o, "IDA",
+      [&](double tout, double& t) { return IDASolve(ida, tout, &t, yy.get(), yp.get(), IDA_NORMAL); },
+      record, r);
   long steps = 0, fe = 0;
   IDAGetNumSteps(ida, &steps);
   IDAGetNumResEvals(ida, &fe);
@@ -409,7 +382,7 @@ TransientResult integrateMomentum(const SteadyProblem& problem, std::vector<doub
   d.rho = o.timeScale;
   d.rate = mean0;
   d.h = h;
-  const double sScale = stressScaleOf(p, g0);
+  const double sScale = transientStressScale(p, g0);
   const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
   const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
 
@@ -453,21 +426,9 @@ TransientResult integrateMomentum(const SteadyProblem& problem, std::vector<doub
     if (o.keepSnapshots) r.snapshots.push_back(g);
     r.g = std::move(g);
   };
-  record(0.0);
-  for (double tout : defaultTimes(o)) {
-    if (tout <= 0.0 || tout > o.endTime) continue;
-    double t = 0.0;
-    const int flag = CVode(cv, tout, u.get(), &t, CV_NORMAL);
-    if (flag < 0) {
-      r.message = "CVODE failed with flag " + std::to_string(flag) + " at t = " + std::to_string(t);
-      break;
-    }
-    record(t);
-    if (o.steadyTolerance > 0.0 && r.residual.back() < o.steadyTolerance) {
-      r.reachedSteady = true;
-      break;
-    }
-  }
+  advanceThroughOutputs(
+      o, "CVODE", [&](double tout, double& t) { return CVode(cv, tout, u.get(), &t, CV_NORMAL); },
+      record, r);
   long steps = 0, fe = 0, pe = 0;
   CVodeGetNumSteps(cv, &steps);
   CVodeGetNumRhsEvals(cv, &fe);
