@@ -281,8 +281,7 @@ TransientResult integrateMomentumSpectral(const SteadyProblem& problem, std::vec
   validateProblem(p);
   SpectralData d(p, n, o.timeScale);
   const double sScale = transientStressScale(p, g0);
-  const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
-  const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
+  const double gScale = transientRateScale(g0);
 
   detail::Context ctx;
   detail::Vector y(detail::newFastSerial(n, ctx));

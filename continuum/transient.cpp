@@ -208,8 +208,7 @@ TransientResult relaxConstrained(const SteadyProblem& problem, std::vector<doubl
   d.imposed = o.imposedStress;
   d.rows.resize(n);
   const double sScale = transientStressScale(p, g0);
-  const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
-  const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
+  const double gScale = transientRateScale(g0);
 
   detail::Context ctx;
   detail::Vector yy(N_VNew_Serial(n + 1, ctx)), yp(N_VNew_Serial(n + 1, ctx));
@@ -383,8 +382,7 @@ TransientResult integrateMomentum(const SteadyProblem& problem, std::vector<doub
   d.rate = mean0;
   d.h = h;
   const double sScale = transientStressScale(p, g0);
-  const auto [gmn, gmx] = std::minmax_element(g0.begin(), g0.end());
-  const double gScale = std::max({std::abs(*gmn), std::abs(*gmx), 1e-300});
+  const double gScale = transientRateScale(g0);
 
   detail::Context ctx;
   detail::Vector u(detail::newFastSerial(n, ctx));

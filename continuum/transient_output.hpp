@@ -32,6 +32,12 @@ inline double transientStressScale(const SteadyProblem& p, const std::vector<dou
   return std::max(scale, 1e-300);
 }
 
+// The rate scale of the absolute tolerance: the largest |g| of the start, at least 1e-300.
+inline double transientRateScale(const std::vector<double>& g0) {
+  const auto [mn, mx] = std::minmax_element(g0.begin(), g0.end());
+  return std::max({std::abs(*mn), std::abs(*mx), 1e-300});
+}
+
 // solveTo(tout, t) advances the solver to tout, sets the time reached and returns the solver's
 // flag (negative: failure); record(t) appends one output to r (its residual last).
 template <class SolveTo, class Record>
