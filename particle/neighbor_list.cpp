@@ -99,51 +99,7 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
     reorderByCell(s);
     buildCells(s, box);
   }
-  counts_.assign(n, 0);
-  bool overflow = true;
-  while (overflow) {
-    overflow = false;
-    neighbors_.resize(n * stride_);
-#pragma omp parallel for schedule(static) reduction(|| : overflow) num_threads(engineThreads(n))
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = s.x[i], yi = s.y[i], di = s.diameter[i];
-      const int cell = cellOf_[i];
-      const int cx = cell % cellsX_, cy = cell / cellsX_;
-      std::int32_t* out = &neighbors_[i * stride_];
-      std::size_t found = 0;
-      const int reach = (cellsX_ == 1) ? 0 : 1;
-      const bool edgeI = isEdgeRow(cy);
-      const int reachX = edgeI ? edgeReachX_ : reach;
-      for (int oy = -reach; oy <= reach; ++oy) {
-        // Across the y boundary the sheared frame is periodic with no extra shift.
-        const int ny = (cy + oy + cellsY_) % cellsY_;
-        // pairs within the edge rows: the image offset may move by offsetSlack_ in x
-        const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
-        for (int ox = -reachX; ox <= reachX; ++ox) {
-          const int nx = (cx + ox + cellsX_) % cellsX_;
-          const int c = ny * cellsX_ + nx;
-          for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
-            const auto j = static_cast<std::size_t>(cellParticles_[k]);
-            if (j == i) continue;
-            const auto mi = box.minimumImage(xi - s.x[j], yi - s.y[j]);
-            const double rl = 0.5 * (di + s.diameter[j]) * cutoffFactor_ + skin_;
-            const double dx = std::max(0.0, std::abs(mi.dx) - slack);
-            if (dx * dx + mi.dy * mi.dy < rl * rl) {
-              if (found < stride_) out[found] = static_cast<std::int32_t>(j);
-              ++found;
-            }
-          }
-        }
-      }
-      if (found > stride_) overflow = true;
-      counts_[i] = static_cast<std::int32_t>(std::min(found, stride_));
-      // sort by id: the force sum order no longer depends on memory order or build time
-      std::sort(out, out + counts_[i],
-                [&s](std::int32_t a, std::int32_t b) { return s.id[a] < s.id[b]; });
-    }
-    if (overflow) stride_ *= 2;
-  }
-  buildPairs(n);
+  buildPairs(s, box);
   refX_.resize(n);
   refY_.resize(n);
   shiftX_.assign(n, 0.0);
@@ -157,56 +113,84 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   ++builds_;
 }
 
-void NeighborList::buildPairs(std::size_t n) {
-  // pairs of i: its neighbours j > i, in list order; contiguous from pairStart_[i]
-  pairStart_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t* nb = neighbors(i);
-    pairStart_[i + 1] = static_cast<std::int32_t>(
-        std::count_if(nb, nb + counts_[i], [i](std::int32_t j) { return static_cast<std::size_t>(j) > i; }));
+void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box) {
+  const std::size_t n = s.size();
+  counts_.resize(n);
+  const double* __restrict px = s.x.data();
+  const double* __restrict py = s.y.data();
+  const double* __restrict pd = s.diameter.data();
+  bool overflow = true;
+  while (overflow) {
+    overflow = false;
+    scratch_.resize(n * stride_);
+#pragma omp parallel for schedule(static) reduction(|| : overflow) num_threads(engineThreads(n))
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = px[i], yi = py[i], di = pd[i];
+      const int cell = cellOf_[i];
+      const int cx = cell % cellsX_, cy = cell / cellsX_;
+      std::int32_t* out = &scratch_[i * stride_];
+      std::size_t found = 0;
+      const int reach = (cellsX_ == 1) ? 0 : 1;
+      const bool edgeI = isEdgeRow(cy);
+      const int reachX = edgeI ? edgeReachX_ : reach;
+      for (int oy = -reach; oy <= reach; ++oy) {
+        // Across the y boundary the sheared frame is periodic with no extra shift.
+        const int ny = (cy + oy + cellsY_) % cellsY_;
+        // pairs within the edge rows: the image offset may move by offsetSlack_ in x
+        const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
+        for (int ox = -reachX; ox <= reachX; ++ox) {
+          const int nx = (cx + ox + cellsX_) % cellsX_;
+          const int c = ny * cellsX_ + nx;
+          for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
+            const std::int32_t j = cellParticles_[k];
+            if (static_cast<std::size_t>(j) <= i) continue;  // each pair once, from its lower index
+            const auto mi = box.minimumImage(xi - px[j], yi - py[j]);
+            const double rl = 0.5 * (di + pd[j]) * cutoffFactor_ + skin_;
+            const double dx = std::max(0.0, std::abs(mi.dx) - slack);
+            if (dx * dx + mi.dy * mi.dy < rl * rl) {
+              if (found < stride_) out[found] = j;
+              ++found;
+            }
+          }
+        }
+      }
+      if (found > stride_) overflow = true;
+      const auto count = static_cast<std::int32_t>(std::min(found, stride_));
+      counts_[i] = count;
+      // insertion sort by index (a handful of entries)
+      for (std::int32_t a = 1; a < count; ++a) {
+        const std::int32_t v = out[a];
+        std::int32_t b = a - 1;
+        for (; b >= 0 && out[b] > v; --b) out[b + 1] = out[b];
+        out[b + 1] = v;
+      }
+    }
+    if (overflow) stride_ *= 2;
   }
-  for (std::size_t i = 0; i < n; ++i) pairStart_[i + 1] += pairStart_[i];
-  const auto pairs = static_cast<std::size_t>(pairStart_[n]);
+  pairStart_.resize(n + 1);
+  pairStart_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) pairStart_[i + 1] = pairStart_[i] + static_cast<std::size_t>(counts_[i]);
+  const std::size_t pairs = pairStart_[n];
   pairFirst_.resize(pairs);
   pairSecond_.resize(pairs);
-  maxCount_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
-  blockRows_.resize((n + kBlock - 1) / kBlock);
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-  for (std::size_t b = 0; b < blockRows_.size(); ++b) {
-    const auto begin = counts_.begin() + static_cast<std::ptrdiff_t>(b * kBlock);
-    const auto end = counts_.begin() + static_cast<std::ptrdiff_t>(std::min(n, (b + 1) * kBlock));
-    blockRows_[b] = *std::max_element(begin, end);
-  }
-  incident_.assign(static_cast<std::size_t>(maxCount_) * n, static_cast<std::int32_t>(2 * pairs));
+  maxPairs_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t* nb = neighbors(i);
-    std::int32_t next = pairStart_[i];
+    const std::int32_t* in = &scratch_[i * stride_];
+    const std::size_t start = pairStart_[i];
     for (std::int32_t k = 0; k < counts_[i]; ++k) {
-      const auto j = static_cast<std::size_t>(nb[k]);
-      if (j > i) {
-        pairFirst_[static_cast<std::size_t>(next)] = static_cast<std::int32_t>(i);
-        pairSecond_[static_cast<std::size_t>(next)] = nb[k];
-        incident_[static_cast<std::size_t>(k) * n + i] = 2 * next++;
-      } else {
-        // the pair was numbered by j: its rank among j's neighbours above j
-        std::int32_t p = pairStart_[j];
-        const std::int32_t* nbj = neighbors(j);
-        for (std::int32_t m = 0; static_cast<std::size_t>(nbj[m]) != i; ++m) {
-          if (static_cast<std::size_t>(nbj[m]) > j) ++p;
-        }
-        incident_[static_cast<std::size_t>(k) * n + i] = 2 * p + 1;
-      }
+      pairFirst_[start + static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
+      pairSecond_[start + static_cast<std::size_t>(k)] = in[k];
     }
   }
 }
 
 std::size_t NeighborList::memoryBytes() const {
-  return (neighbors_.capacity() + counts_.capacity() + pairFirst_.capacity() +
-          pairSecond_.capacity() + pairStart_.capacity() + incident_.capacity() + cellOf_.capacity() +
+  return pairStart_.capacity() * sizeof(std::size_t) +
+         (scratch_.capacity() + counts_.capacity() + pairFirst_.capacity() +
+          pairSecond_.capacity() + cellOf_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
-         (refX_.capacity() + refY_.capacity()) * sizeof(double);
+         (refX_.capacity() + refY_.capacity() + shiftX_.capacity()) * sizeof(double);
 }
 
 }  // namespace rheoband::particle

@@ -1,13 +1,11 @@
 #pragma once
-// Verlet list built from a cell list in the sheared (triclinic) frame of the Lees-Edwards cell,
-// held two ways:
-//  - the pairs, each once (i < j in memory order): the force loop computes every pair force once
-//    into a per-pair buffer, a flat loop that vectorizes;
-//  - per particle, its incident pairs in the order of the neighbours' ids, each with the sign of
-//    the pair force on that particle: the per-particle sums read the buffer in that order.
-// The force on i is then the same sum in the same order (the pair force on j is exactly minus
-// the one on i) whatever the thread count, the memory order of the particles or the step at
-// which the list was built: runs, restarts and thread counts agree bit for bit.
+// Verlet list built from a cell list in the sheared (triclinic) frame of the Lees-Edwards cell:
+// a half list, each pair once as (i, j) with i < j in memory order, the pairs of i contiguous
+// and sorted by j. The force loop (pair_forces.hpp) sums every particle's pair forces in the
+// memory order of its partners, whichever pairs happen to be listed (an unlisted or out-of-range
+// pair adds an exact zero) and whichever thread computes them: with the memory order fixed by
+// the step (Simulation reorders at fixed steps), runs, restarts and thread counts agree bit for
+// bit.
 //
 // Rebuild rule: a pair missing from the list was farther than r_cut + skin at the build; since
 // then its separation shrank by at most 2 * max displacement, plus, for pairs whose minimum
@@ -46,23 +44,14 @@ class NeighborList {
   // Builds the list; reorders the particle arrays by cell first when `reorder` is true.
   void build(ParticleState& s, const LeesEdwardsBox& box, bool reorder);
 
-  // Full list: the neighbours of i, sorted by id.
-  std::int32_t count(std::size_t i) const { return counts_[i]; }
-  const std::int32_t* neighbors(std::size_t i) const { return &neighbors_[i * stride_]; }
-  // Half list: pair p joins pairFirst()[p] < pairSecond()[p] (memory indices).
+  // Pair p joins pairFirst()[p] < pairSecond()[p] (memory indices); the pairs of i are
+  // [pairStart(i), pairStart(i + 1)), sorted by the second index.
   std::size_t pairCount() const { return pairFirst_.size(); }
   const std::int32_t* pairFirst() const { return pairFirst_.data(); }
   const std::int32_t* pairSecond() const { return pairSecond_.data(); }
-  // The k-th incident pair of i (same order as neighbors(i)), coded 2 p + sign: sign 0 if i is
-  // the pair's first particle (force +F_p on i), 1 if second (-F_p). Stored k-major (row k
-  // holds the k-th pair of every particle, so a row is read contiguously by SIMD lanes) with
-  // maxCount() rows; entries k >= count(i) are 2 pairCount(), a padding pair of zero force.
-  const std::int32_t* incidentRow(std::size_t k) const { return &incident_[k * counts_.size()]; }
-  std::int32_t maxCount() const { return maxCount_; }
-  // Particles are summed in blocks of kBlock (memory order, i.e. by cell); the rows a block
-  // needs is the largest count in it (edge-row particles, with more pairs, sit in few blocks).
-  static constexpr std::size_t kBlock = 256;
-  std::int32_t blockRows(std::size_t block) const { return blockRows_[block]; }
+  std::size_t pairStart(std::size_t i) const { return pairStart_[i]; }
+  const std::size_t* pairStarts() const { return pairStart_.data(); }
+  std::int32_t maxPairsPerParticle() const { return maxPairs_; }
   long long builds() const { return builds_; }
   // x distance by which the image offset may move before a rebuild (see the rebuild rule)
   double offsetSlack() const { return offsetSlack_; }
@@ -71,16 +60,15 @@ class NeighborList {
  private:
   void buildCells(const ParticleState& s, const LeesEdwardsBox& box);
   void reorderByCell(ParticleState& s);
-  void buildPairs(std::size_t n);
+  void buildPairs(const ParticleState& s, const LeesEdwardsBox& box);
 
   double cutoffFactor_;
   double skin_;
-  std::size_t stride_ = 16;
-  std::int32_t maxCount_ = 0;
-  std::vector<std::int32_t> blockRows_;
-  std::vector<std::int32_t> counts_;
-  std::vector<std::int32_t> neighbors_;
-  std::vector<std::int32_t> pairFirst_, pairSecond_, pairStart_, incident_;
+  std::size_t stride_ = 8;  // scratch slots per particle for its pairs (grows on overflow)
+  std::int32_t maxPairs_ = 0;
+  std::vector<std::int32_t> counts_, scratch_;
+  std::vector<std::int32_t> pairFirst_, pairSecond_;
+  std::vector<std::size_t> pairStart_;
   // reference positions (cell frame) and image offset of the last build
   std::vector<double> refX_, refY_, shiftX_;
   double refOffset_ = 0.0;

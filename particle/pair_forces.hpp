@@ -34,20 +34,26 @@ struct ForceParams {
   double rate;       // imposed shear rate, for the image velocity across the y boundary
 };
 
-// Per-pair results of one force evaluation (index = pair of the half list). The forces are the
-// force on the pair's first particle; the virial and energy terms only on sampled steps.
-struct PairBuffer {
-  std::vector<double> fx, fy;
-  std::vector<double> wxx, wxy, wyx, wyy, energy, repulsive, attractive;
-  // one more than the pairs: the last is the zero-force padding pair of the incidence rows
-  void resize(std::size_t pairs, bool sample) {
-    fx.resize(pairs + 1);
-    fy.resize(pairs + 1);
-    fx[pairs] = fy[pairs] = 0.0;
+// Per-pair results of a chunk of the half list, one per thread: the force on the pair's first
+// particle, and the virial, energy and contact terms on sampled steps only. Also the thread's
+// halo: pairs whose second particle belongs to a later thread, added by that thread afterwards.
+struct PairChunk {
+  std::vector<double> fx, fy, wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+  void reserve(std::size_t pairs, bool sample) {
+    if (fx.size() >= pairs && (!sample || wxx.size() >= pairs)) return;
+    for (auto* a : {&fx, &fy}) a->resize(pairs);
     if (sample) {
-      for (auto* a : {&wxx, &wxy, &wyx, &wyy, &energy, &repulsive, &attractive}) a->resize(pairs + 1);
+      for (auto* a : {&wxx, &wxy, &wyx, &wyy, &energy, &repulsive, &attractive}) a->resize(pairs);
     }
   }
+};
+struct HaloPair {
+  std::int32_t second;
+  double fx, fy, wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+};
+struct PairBuffer {
+  std::vector<PairChunk> chunk;           // per thread
+  std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
 };
 
 struct PairKernelInput {
@@ -59,27 +65,28 @@ struct PairKernelInput {
   double jump;          // velocity of the image one period up: rate * L
 };
 
-// Pairs [begin, end) of the half list into the buffer; returns the smallest r / d_ij seen.
+// Pairs [begin, end) of the half list into out[p - begin]; returns the smallest r / d_ij seen.
 // A flat loop with gathers, no data-dependent branches (a pair beyond the cutoff contributes
 // an exact zero) and only local copies of the parameters, so that it vectorizes.
 template <class Potential, bool kSample>
 double pairKernel(const Potential& potential, const PairKernelInput& in, std::size_t begin,
-                  std::size_t end, PairBuffer& buffer) {
+                  std::size_t end, PairChunk& out) {
   const double* __restrict px = in.x;
   const double* __restrict py = in.y;
   const double* __restrict pvx = in.vx;
   const double* __restrict pvy = in.vy;
   const double* __restrict pd = in.diameter;
-  const std::int32_t* __restrict first = in.first;
-  const std::int32_t* __restrict second = in.second;
-  double* __restrict bfx = buffer.fx.data();
-  double* __restrict bfy = buffer.fy.data();
+  const std::int32_t* __restrict first = in.first + begin;
+  const std::int32_t* __restrict second = in.second + begin;
+  double* __restrict bfx = out.fx.data();
+  double* __restrict bfy = out.fy.data();
   const LeesEdwardsBox box = in.box;
   const Potential pot = potential;
   const double cut = in.cutoffFactor, b = in.damping, jump = in.jump;
+  const std::size_t count = end - begin;
   double minX = 1.0;
 #pragma omp simd reduction(min : minX)
-  for (std::size_t p = begin; p < end; ++p) {
+  for (std::size_t p = 0; p < count; ++p) {
     const std::int32_t i = first[p], j = second[p];
     const auto mi = box.minimumImage(px[i] - px[j], py[i] - py[j]);
     const double r2 = mi.dx * mi.dx + mi.dy * mi.dy;
@@ -101,14 +108,14 @@ double pairKernel(const Potential& potential, const PairKernelInput& in, std::si
     bfx[p] = fx;
     bfy[p] = fy;
     if constexpr (kSample) {
-      buffer.wxx[p] = mi.dx * fx;
-      buffer.wxy[p] = mi.dx * fy;
-      buffer.wyx[p] = mi.dy * fx;
-      buffer.wyy[p] = mi.dy * fy;
-      buffer.energy[p] = inside ? pot.energy(x) : 0.0;
+      out.wxx[p] = mi.dx * fx;
+      out.wxy[p] = mi.dx * fy;
+      out.wyx[p] = mi.dy * fx;
+      out.wyy[p] = mi.dy * fy;
+      out.energy[p] = inside ? pot.energy(x) : 0.0;
       const bool repulsive = overlap || x == 1.0;
-      buffer.repulsive[p] = inside && repulsive ? 1.0 : 0.0;
-      buffer.attractive[p] = inside && !repulsive ? 1.0 : 0.0;
+      out.repulsive[p] = inside && repulsive ? 1.0 : 0.0;
+      out.attractive[p] = inside && !repulsive ? 1.0 : 0.0;
     }
   }
   return minX;
@@ -121,92 +128,134 @@ struct PairForceResult {
 
 // Forces (and, with kSample, the pair sums) for the current positions; with halfKick > 0 also
 // the closing half kick v += halfKick f of velocity Verlet, fused to save a pass.
-// Two passes: (1) every pair of the half list once, a flat loop without data-dependent branches
-// (a pair beyond the cutoff contributes an exact zero) that the compiler vectorizes with
-// gathers; (2) each particle sums its incident pairs in the order of the neighbours' ids.
-// The force of a pair on its second particle is exactly minus that on its first (every term
-// flips sign exactly under i <-> j), so the result is the full-list sum, bit for bit, for any
-// thread count.
+//
+// The order of the sums is that of one thread walking the half list backwards: particle k adds
+// the pairs it is first of (partners in decreasing index), then those it is second of (partners
+// in decreasing index), i.e. all its partners in decreasing memory index. With T threads, each
+// owns a range of particles and walks the pairs they are first of backwards, in chunks: the
+// pair forces of a chunk come from the vectorized pairKernel into an L1 buffer, then are added
+// to both particles. A pair whose second particle belongs to a later thread (its partner index
+// is lower than all of that thread's own) goes to a halo list, which the owner adds after its
+// own pairs, from the nearest thread down: exactly the one-thread order. The force of a pair on
+// its second particle is exactly minus that on its first (every term flips sign exactly under
+// i <-> j), and a pair beyond the cutoff adds an exact zero, so the sums do not depend on the
+// thread count or on which pairs the list holds.
 template <class Potential, bool kSample>
 PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
                                   double halfKick = 0.0) {
   constexpr double kBlowUpOverlap = 0.1;  // r / d_ij below which the run is declared broken
+  constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
   const std::size_t pairs = list.pairCount();
-  buffer.resize(pairs, kSample);
   const PairKernelInput in{s.x.data(),      s.y.data(),       s.vx.data(),        s.vy.data(),
                            s.diameter.data(), list.pairFirst(), list.pairSecond(), box,
                            potential.cutoff(), fp.damping,      fp.rate * box.length()};
-  double minX = 1.0;
   const int threads = engineThreads(n);
-#pragma omp parallel num_threads(threads) reduction(min : minX)
+  buffer.chunk.resize(static_cast<std::size_t>(threads));
+  buffer.halo.resize(static_cast<std::size_t>(threads));
+  const std::int32_t* __restrict second = list.pairSecond();
+  double* __restrict fxAll = s.fx.data();
+  double* __restrict fyAll = s.fy.data();
+  double minX = 1.0;
+  bool nonFinite = false;
+#pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t begin = pairs * t / nt, end = pairs * (t + 1) / nt;
-    minX = pairKernel<Potential, kSample>(potential, in, begin, end, buffer);
-  }
-  // Pass 2: per particle, in blocks whose sums stay in L1; row k adds the k-th incident pair of
-  // every particle of the block (SIMD over particles), so each particle still adds its pairs in
-  // the order of its neighbours' ids. The padding pair adds +0.
-  const double* __restrict bfx = buffer.fx.data();
-  const double* __restrict bfy = buffer.fy.data();
-  constexpr std::size_t kBlock = NeighborList::kBlock;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  bool nonFinite = false;
-#pragma omp parallel for schedule(static) reduction(|| : nonFinite) num_threads(engineThreads(n))
-  for (std::size_t blk = 0; blk < blocks; ++blk) {
-    const std::size_t i0 = blk * kBlock, len = std::min(kBlock, n - i0);
-    double fx[kBlock] = {}, fy[kBlock] = {};
-    const std::int32_t rows = list.blockRows(blk);
-    for (std::int32_t k = 0; k < rows; ++k) {
-      const std::int32_t* __restrict code = list.incidentRow(static_cast<std::size_t>(k)) + i0;
-#pragma omp simd
-      for (std::size_t l = 0; l < len; ++l) {
-        const std::int32_t p = code[l] >> 1;
-        const double sign = 1.0 - 2.0 * (code[l] & 1);
-        fx[l] += sign * bfx[p];
-        fy[l] += sign * bfy[p];
-      }
-    }
-    double* __restrict outFx = s.fx.data() + i0;
-    double* __restrict outFy = s.fy.data() + i0;
-    std::copy(fx, fx + len, outFx);
-    std::copy(fy, fy + len, outFy);
-    if (halfKick > 0.0) {
-      double* __restrict vx = s.vx.data() + i0;
-      double* __restrict vy = s.vy.data() + i0;
-#pragma omp simd reduction(|| : nonFinite)
-      for (std::size_t l = 0; l < len; ++l) {
-        vx[l] += halfKick * fx[l];
-        vy[l] += halfKick * fy[l];
-        nonFinite = nonFinite || !std::isfinite(vx[l] + vy[l]);
-      }
-    }
-    if constexpr (kSample) {
-      // each pair counted half on each of its particles (r_ij F_ij is the same from both sides)
-      for (std::size_t l = 0; l < len; ++l) {
-        const std::size_t i = i0 + l;
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    PairChunk& out = buffer.chunk[t];
+    std::vector<HaloPair>& halo = buffer.halo[t];
+    halo.clear();
+    for (std::size_t i1 = end; i1 > begin;) {
+      const std::size_t i0 = i1 - std::min(kChunkParticles, i1 - begin);
+      const std::size_t p0 = list.pairStart(i0), p1 = list.pairStart(i1);
+      out.reserve(p1 - p0, kSample);
+      minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
+      const double* __restrict cfx = out.fx.data();
+      const double* __restrict cfy = out.fy.data();
+      const std::size_t* __restrict start = list.pairStarts();
+      for (std::size_t i = i1; i-- > i0;) {
+        double ax = 0.0, ay = 0.0;
         double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, e = 0.0, rep = 0.0, att = 0.0;
-        for (std::int32_t k = 0; k < list.count(i); ++k) {
-          const auto p = static_cast<std::size_t>(list.incidentRow(static_cast<std::size_t>(k))[i] >> 1);
-          wxx += 0.5 * buffer.wxx[p];
-          wxy += 0.5 * buffer.wxy[p];
-          wyx += 0.5 * buffer.wyx[p];
-          wyy += 0.5 * buffer.wyy[p];
-          e += 0.5 * buffer.energy[p];
-          rep += 0.5 * buffer.repulsive[p];
-          att += 0.5 * buffer.attractive[p];
+        for (std::size_t p = start[i + 1]; p-- > start[i];) {
+          const std::size_t q = p - p0;
+          const double pfx = cfx[q], pfy = cfy[q];
+          ax += pfx;
+          ay += pfy;
+          const auto j = static_cast<std::size_t>(second[p]);
+          if constexpr (kSample) {
+            // each pair counted half on each of its particles (r_ij F_ij is the same from both)
+            wxx += 0.5 * out.wxx[q];
+            wxy += 0.5 * out.wxy[q];
+            wyx += 0.5 * out.wyx[q];
+            wyy += 0.5 * out.wyy[q];
+            e += 0.5 * out.energy[q];
+            rep += 0.5 * out.repulsive[q];
+            att += 0.5 * out.attractive[q];
+          }
+          if (j < end) {
+            fxAll[j] -= pfx;
+            fyAll[j] -= pfy;
+            if constexpr (kSample) {
+              sums->virialXX[j] += 0.5 * out.wxx[q];
+              sums->virialXY[j] += 0.5 * out.wxy[q];
+              sums->virialYX[j] += 0.5 * out.wyx[q];
+              sums->virialYY[j] += 0.5 * out.wyy[q];
+              sums->energy[j] += 0.5 * out.energy[q];
+              sums->repulsive[j] += 0.5 * out.repulsive[q];
+              sums->attractive[j] += 0.5 * out.attractive[q];
+            }
+          } else if constexpr (kSample) {
+            halo.push_back({second[p], pfx, pfy, out.wxx[q], out.wxy[q], out.wyx[q], out.wyy[q],
+                            out.energy[q], out.repulsive[q], out.attractive[q]});
+          } else {
+            halo.push_back({second[p], pfx, pfy, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+          }
         }
-        sums->virialXX[i] = wxx;
-        sums->virialXY[i] = wxy;
-        sums->virialYX[i] = wyx;
-        sums->virialYY[i] = wyy;
-        sums->energy[i] = e;
-        sums->repulsive[i] = rep;
-        sums->attractive[i] = att;
+        // nothing has been added to i yet: its partners of lower index come later
+        fxAll[i] = ax;
+        fyAll[i] = ay;
+        if constexpr (kSample) {
+          sums->virialXX[i] = wxx;
+          sums->virialXY[i] = wxy;
+          sums->virialYX[i] = wyx;
+          sums->virialYY[i] = wyy;
+          sums->energy[i] = e;
+          sums->repulsive[i] = rep;
+          sums->attractive[i] = att;
+        }
+      }
+      i1 = i0;
+    }
+#pragma omp barrier
+    // the halos of the earlier threads, nearest first: their pairs have lower first indices
+    for (std::size_t u = t; u-- > 0;) {
+      for (const HaloPair& h : buffer.halo[u]) {
+        const auto j = static_cast<std::size_t>(h.second);
+        if (j < begin || j >= end) continue;
+        fxAll[j] -= h.fx;
+        fyAll[j] -= h.fy;
+        if constexpr (kSample) {
+          sums->virialXX[j] += 0.5 * h.wxx;
+          sums->virialXY[j] += 0.5 * h.wxy;
+          sums->virialYX[j] += 0.5 * h.wyx;
+          sums->virialYY[j] += 0.5 * h.wyy;
+          sums->energy[j] += 0.5 * h.energy;
+          sums->repulsive[j] += 0.5 * h.repulsive;
+          sums->attractive[j] += 0.5 * h.attractive;
+        }
+      }
+    }
+    if (halfKick > 0.0) {
+      double* __restrict vx = s.vx.data();
+      double* __restrict vy = s.vy.data();
+#pragma omp simd reduction(|| : nonFinite)
+      for (std::size_t i = begin; i < end; ++i) {
+        vx[i] += halfKick * fxAll[i];
+        vy[i] += halfKick * fyAll[i];
+        nonFinite = nonFinite || !std::isfinite(vx[i] + vy[i]);
       }
     }
   }

@@ -10,7 +10,10 @@
 namespace rheoband::particle {
 
 namespace {
-constexpr long long kReorderEvery = 20;  // neighbour-list builds between spatial sorts
+// Steps between spatial sorts of the particle arrays (with a list build). The force sums follow
+// the memory order, so the sorts happen at fixed steps: a restarted run sorts where the
+// uninterrupted one did.
+constexpr long long kReorderSteps = 1000;
 
 // Sum of per-particle values in id order: the result does not depend on memory order.
 double sumById(const std::vector<double>& values, const ParticleState& s,
@@ -58,11 +61,8 @@ void Simulation::computeForces(bool sample) {
 }
 
 void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
-  if (rebuild) {
-    const bool reorder = list_.builds() == 0 || ++rebuildsSinceReorder_ >= kReorderEvery;
-    if (reorder) rebuildsSinceReorder_ = 0;
-    list_.build(state_, box_, reorder);
-  }
+  const bool reorder = step_ % kReorderSteps == 0;
+  if (rebuild || reorder) list_.build(state_, box_, reorder);
   if (sample) sums_.resize(state_.size());
   const ForceParams fp{system_.damping, rate_};
   PairForceResult result;

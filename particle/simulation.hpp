@@ -79,7 +79,6 @@ class Simulation {
   PairSums sums_;
   PairBuffer pairBuffer_;
   long long step_;
-  long long rebuildsSinceReorder_ = 0;
   bool overlapCheck_ = true;
 };
 

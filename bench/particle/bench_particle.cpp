@@ -92,13 +92,13 @@ int main(int argc, char** argv) {
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
       std::printf("%s\n",
                   fmt::format("{{\"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
-                              "\"list_builds\": {}, \"pairs_per_particle\": {:.2f}, \"max_neighbors\": {}, "
+                              "\"list_builds\": {}, \"pairs_per_particle\": {:.2f}, \"max_pairs_per_particle\": {}, "
                               "\"engine_bytes_per_particle\": {:.0f}, "
                               "\"peak_rss_bytes_per_particle\": {:.0f}}}",
                               n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
                               sim.neighborList().builds() - buildsBefore,
                               static_cast<double>(sim.neighborList().pairCount()) / n,
-                              sim.neighborList().maxCount(), engineBytes / n,
+                              sim.neighborList().maxPairsPerParticle(), engineBytes / n,
                               peakRssBytes() / n)
                       .c_str());
       std::fflush(stdout);

@@ -26,7 +26,17 @@ TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheOffsetMovesByTheSlack) {
     ASSERT_GT(list.offsetSlack(), 1.0);
     std::set<std::pair<int, int>> fromList;
     for (std::size_t i = 0; i < s.size(); ++i) {
-      for (int k = 0; k < list.count(i); ++k) fromList.insert({s.id[i], s.id[list.neighbors(i)[k]]});
+      // the pairs of i: partners of higher index, sorted
+      for (std::size_t pair = list.pairStart(i); pair < list.pairStart(i + 1); ++pair) {
+        ASSERT_EQ(list.pairFirst()[pair], static_cast<int>(i));
+        const int j = list.pairSecond()[pair];
+        ASSERT_GT(j, static_cast<int>(i));
+        if (pair > list.pairStart(i)) {
+          ASSERT_GT(j, list.pairSecond()[pair - 1]);
+        }
+        fromList.insert({s.id[i], s.id[j]});
+        fromList.insert({s.id[j], s.id[i]});
+      }
     }
     // every pair within the list radius is listed, and every listed pair is within it after an
     // x shift of at most the slack

@@ -51,15 +51,20 @@ void expectIdentical(const ShearRunResult& a, const ShearRunResult& b) {
 
 }  // namespace
 
-TEST(Reproducibility, OneAndTwoThreadsGiveIdenticalRuns) {
+TEST(Reproducibility, OneTwoAndThirteenThreadsGiveIdenticalRuns) {
   IntegratorParams ip;
   threadGrain() = 1;  // thread even this small system
   omp_set_num_threads(1);
   const auto one = runShear(system(), ip, options());
   omp_set_num_threads(2);
   const auto two = runShear(system(), ip, options());
+  // thirteen (about a row of cells each): a particle gets pairs from several earlier threads
+  omp_set_num_threads(13);
+  const auto many = runShear(system(), ip, options());
+  omp_set_num_threads(2);
   threadGrain() = 8192;
   expectIdentical(one, two);
+  expectIdentical(one, many);
 }
 
 TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
