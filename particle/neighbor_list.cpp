@@ -173,6 +173,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   const std::size_t pairs = pairStart_[n];
   pairFirst_.resize(pairs);
   pairSecond_.resize(pairs);
+  pairDiameter_.resize(pairs);
   maxPairs_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
@@ -181,6 +182,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
     for (std::int32_t k = 0; k < counts_[i]; ++k) {
       pairFirst_[start + static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
       pairSecond_[start + static_cast<std::size_t>(k)] = in[k];
+      pairDiameter_[start + static_cast<std::size_t>(k)] = 0.5 * (pd[i] + pd[in[k]]);
     }
   }
 }
@@ -190,7 +192,8 @@ std::size_t NeighborList::memoryBytes() const {
          (scratch_.capacity() + counts_.capacity() + pairFirst_.capacity() +
           pairSecond_.capacity() + cellOf_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
-         (refX_.capacity() + refY_.capacity() + shiftX_.capacity()) * sizeof(double);
+         (refX_.capacity() + refY_.capacity() + shiftX_.capacity() + pairDiameter_.capacity()) *
+             sizeof(double);
 }
 
 }  // namespace rheoband::particle

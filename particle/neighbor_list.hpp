@@ -51,6 +51,8 @@ class NeighborList {
   const std::int32_t* pairSecond() const { return pairSecond_.data(); }
   std::size_t pairStart(std::size_t i) const { return pairStart_[i]; }
   const std::size_t* pairStarts() const { return pairStart_.data(); }
+  // d_ij = (d_i + d_j) / 2 of pair p (read contiguously by the force loop instead of gathered)
+  const double* pairDiameter() const { return pairDiameter_.data(); }
   std::int32_t maxPairsPerParticle() const { return maxPairs_; }
   long long builds() const { return builds_; }
   // x distance by which the image offset may move before a rebuild (see the rebuild rule)
@@ -69,6 +71,7 @@ class NeighborList {
   std::vector<std::int32_t> counts_, scratch_;
   std::vector<std::int32_t> pairFirst_, pairSecond_;
   std::vector<std::size_t> pairStart_;
+  std::vector<double> pairDiameter_;
   // reference positions (cell frame) and image offset of the last build
   std::vector<double> refX_, refY_, shiftX_;
   double refOffset_ = 0.0;

@@ -12,6 +12,7 @@
 
 #include "particle/box.hpp"
 #include "particle/neighbor_list.hpp"
+#include "particle/pair_kernel_avx512.hpp"
 #include "particle/potential.hpp"
 #include "particle/state.hpp"
 
@@ -54,11 +55,32 @@ struct HaloPair {
 struct PairBuffer {
   std::vector<PairChunk> chunk;           // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
+  std::vector<double> recordStore;        // packed kernel: (x, y, vx, vy) per particle
+  double* records(std::size_t n) {        // 32-byte aligned
+    recordStore.resize(4 * n + 4);
+    const auto address = reinterpret_cast<std::uintptr_t>(recordStore.data());
+    return recordStore.data() + ((32 - address % 32) % 32) / sizeof(double);
+  }
 };
 
+// Which pair kernel computes the unsampled steps: the generic loop, or (where the compiler
+// targets AVX-512) the packed-record kernel of pair_kernel_avx512.hpp. Same bits either way.
+struct GenericKernel {
+  static constexpr bool kPacked = false;
+};
+struct PackedKernel {
+  static constexpr bool kPacked = true;
+};
+#if defined(__AVX512F__)
+using FastestKernel = PackedKernel;
+#else
+using FastestKernel = GenericKernel;
+#endif
+
 struct PairKernelInput {
-  const double *x, *y, *vx, *vy, *diameter;
+  const double *x, *y, *vx, *vy;
   const std::int32_t *first, *second;
+  const double* pairDiameter;  // d_ij per pair
   LeesEdwardsBox box;
   double cutoffFactor;  // pair cutoff in units of d_ij
   double damping;       // b
@@ -75,7 +97,7 @@ double pairKernel(const Potential& potential, const PairKernelInput& in, std::si
   const double* __restrict py = in.y;
   const double* __restrict pvx = in.vx;
   const double* __restrict pvy = in.vy;
-  const double* __restrict pd = in.diameter;
+  const double* __restrict pairD = in.pairDiameter + begin;
   const std::int32_t* __restrict first = in.first + begin;
   const std::int32_t* __restrict second = in.second + begin;
   double* __restrict bfx = out.fx.data();
@@ -90,7 +112,7 @@ double pairKernel(const Potential& potential, const PairKernelInput& in, std::si
     const std::int32_t i = first[p], j = second[p];
     const auto mi = box.minimumImage(px[i] - px[j], py[i] - py[j]);
     const double r2 = mi.dx * mi.dx + mi.dy * mi.dy;
-    const double dij = 0.5 * (pd[i] + pd[j]);
+    const double dij = pairD[p];
     const double rc = cut * dij;
     const bool inside = r2 < rc * rc;
     const double r = std::sqrt(r2);
@@ -140,7 +162,7 @@ struct PairForceResult {
 // its second particle is exactly minus that on its first (every term flips sign exactly under
 // i <-> j), and a pair beyond the cutoff adds an exact zero, so the sums do not depend on the
 // thread count or on which pairs the list holds.
-template <class Potential, bool kSample>
+template <class Potential, bool kSample, class Kernel = GenericKernel>
 PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
@@ -149,15 +171,18 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
   const std::size_t pairs = list.pairCount();
-  const PairKernelInput in{s.x.data(),      s.y.data(),       s.vx.data(),        s.vy.data(),
-                           s.diameter.data(), list.pairFirst(), list.pairSecond(), box,
-                           potential.cutoff(), fp.damping,      fp.rate * box.length()};
+  const PairKernelInput in{s.x.data(),        s.y.data(),         s.vx.data(),
+                           s.vy.data(),       list.pairFirst(),   list.pairSecond(),
+                           list.pairDiameter(), box,              potential.cutoff(),
+                           fp.damping,        fp.rate * box.length()};
   const int threads = engineThreads(n);
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));
   const std::int32_t* __restrict second = list.pairSecond();
   double* __restrict fxAll = s.fx.data();
   double* __restrict fyAll = s.fy.data();
+  constexpr bool kPacked = Kernel::kPacked && !kSample;
+  double* records = kPacked ? buffer.records(n) : nullptr;
   double minX = 1.0;
   bool nonFinite = false;
 #pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
@@ -165,6 +190,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    if constexpr (kPacked) {
+      for (std::size_t i = begin; i < end; ++i) {
+        records[4 * i] = s.x[i];
+        records[4 * i + 1] = s.y[i];
+        records[4 * i + 2] = s.vx[i];
+        records[4 * i + 3] = s.vy[i];
+      }
+#pragma omp barrier
+    }
     PairChunk& out = buffer.chunk[t];
     std::vector<HaloPair>& halo = buffer.halo[t];
     halo.clear();
@@ -172,7 +206,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       const std::size_t i0 = i1 - std::min(kChunkParticles, i1 - begin);
       const std::size_t p0 = list.pairStart(i0), p1 = list.pairStart(i1);
       out.reserve(p1 - p0, kSample);
-      minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
+      if constexpr (kPacked) {
+#if defined(__AVX512F__)
+        minX = std::min(minX, pairKernelAvx512(potential, records, in, p0, p1, out));
+#else
+        static_assert(!kPacked, "the packed kernel needs AVX-512");
+#endif
+      } else {
+        minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
+      }
       const double* __restrict cfx = out.fx.data();
       const double* __restrict cfy = out.fy.data();
       const std::size_t* __restrict start = list.pairStarts();
@@ -251,12 +293,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     if (halfKick > 0.0) {
       double* __restrict vx = s.vx.data();
       double* __restrict vy = s.vy.data();
-#pragma omp simd reduction(|| : nonFinite)
+      // 0 * v is NaN for an infinite or NaN v: one sum flags them all and the loop vectorizes
+      double poison = 0.0;
+#pragma omp simd reduction(+ : poison)
       for (std::size_t i = begin; i < end; ++i) {
         vx[i] += halfKick * fxAll[i];
         vy[i] += halfKick * fyAll[i];
-        nonFinite = nonFinite || !std::isfinite(vx[i] + vy[i]);
+        poison += 0.0 * vx[i] + 0.0 * vy[i];
       }
+      nonFinite = !(poison == 0.0);
     }
   }
   PairForceResult result;

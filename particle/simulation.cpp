@@ -70,11 +70,13 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};
     result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
-                    : computePairForces<SoftAttraction, false>(pot, fp, state_, box_, list_, b, nullptr, halfKick);
+                    : computePairForces<SoftAttraction, false, FastestKernel>(pot, fp, state_, box_, list_, b,
+                                                                              nullptr, halfKick);
   } else {
     const HarmonicRepulsion pot{};
     result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
-                    : computePairForces<HarmonicRepulsion, false>(pot, fp, state_, box_, list_, b, nullptr, halfKick);
+                    : computePairForces<HarmonicRepulsion, false, FastestKernel>(pot, fp, state_, box_, list_, b,
+                                                                                 nullptr, halfKick);
   }
   if (result.brokenId >= 0 && overlapCheck_) {
     throw BlowUp(step_, result.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");

@@ -3,3 +3,7 @@ add_rheoband_test(test_particle_dynamics SOURCES test_dynamics.cpp LIBS rheoband
 add_rheoband_test(test_particle_lees_edwards SOURCES test_lees_edwards.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_neighbor_list SOURCES test_neighbor_list.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_reproducibility SOURCES test_reproducibility.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_pair_kernel_simd SOURCES test_pair_kernel_simd.cpp LIBS rheoband_particle)
+if(RHEOBAND_NATIVE)
+  set_source_files_properties(test_pair_kernel_simd.cpp PROPERTIES COMPILE_OPTIONS -march=native)
+endif()
