@@ -133,29 +133,37 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
       const int reach = (cellsX_ == 1) ? 0 : 1;
       const bool edgeI = isEdgeRow(cy);
       const int reachX = edgeI ? edgeReachX_ : reach;
+      // Candidates of a cell row [cx - reachX, cx + reachX] are contiguous in cellParticles_
+      // unless the columns wrap around x. The test is branch-free (a kept candidate advances
+      // the count): which candidates pass is unpredictable, and mispredictions dominated.
+      auto scan = [&](int from, int to, double slack) {
+        for (int k = from; k < to; ++k) {
+          const std::int32_t j = cellParticles_[k];
+          const auto mi = box.minimumImage(xi - px[j], yi - py[j]);
+          const double rl = 0.5 * (di + pd[j]) * cutoffFactor_ + skin_;
+          const double dx = std::max(0.0, std::abs(mi.dx) - slack);
+          const bool keep = (static_cast<std::size_t>(j) > i) & (dx * dx + mi.dy * mi.dy < rl * rl);
+          out[std::min(found, stride_ - 1)] = j;  // an overflow is detected below and retried
+          found += keep ? 1 : 0;
+        }
+      };
       for (int oy = -reach; oy <= reach; ++oy) {
         // Across the y boundary the sheared frame is periodic with no extra shift.
         const int ny = (cy + oy + cellsY_) % cellsY_;
         // pairs within the edge rows: the image offset may move by offsetSlack_ in x
         const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
-        for (int ox = -reachX; ox <= reachX; ++ox) {
-          const int nx = (cx + ox + cellsX_) % cellsX_;
-          const int c = ny * cellsX_ + nx;
-          for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
-            const std::int32_t j = cellParticles_[k];
-            if (static_cast<std::size_t>(j) <= i) continue;  // each pair once, from its lower index
-            const auto mi = box.minimumImage(xi - px[j], yi - py[j]);
-            const double rl = 0.5 * (di + pd[j]) * cutoffFactor_ + skin_;
-            const double dx = std::max(0.0, std::abs(mi.dx) - slack);
-            if (dx * dx + mi.dy * mi.dy < rl * rl) {
-              if (found < stride_) out[found] = j;
-              ++found;
-            }
-          }
+        const int row = ny * cellsX_, lo = cx - reachX, hi = cx + reachX;
+        if (lo >= 0 && hi < cellsX_) {
+          scan(cellStart_[row + lo], cellStart_[row + hi + 1], slack);
+        } else {  // wraps: the columns from lo (mod cellsX) to the end, then from 0 to hi
+          const int a = (lo + cellsX_) % cellsX_, b = (hi + cellsX_) % cellsX_;
+          scan(cellStart_[row + a], cellStart_[row + cellsX_], slack);
+          scan(cellStart_[row], cellStart_[row + b + 1], slack);
         }
       }
-      if (found > stride_) overflow = true;
-      const auto count = static_cast<std::int32_t>(std::min(found, stride_));
+      // the last slot takes every rejected candidate: a full list cannot be told from an overflow
+      if (found >= stride_) overflow = true;
+      const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
       counts_[i] = count;
       // insertion sort by index (a handful of entries)
       for (std::int32_t a = 1; a < count; ++a) {

@@ -35,15 +35,21 @@ struct ForceParams {
   double rate;       // imposed shear rate, for the image velocity across the y boundary
 };
 
+// (x, y) in one register: the per-particle sums add both components in one instruction (the
+// same IEEE operation on each lane as two scalar additions).
+typedef double Vec2 __attribute__((vector_size(16), aligned(8), may_alias));
+inline Vec2 load2(const double* p) { return *reinterpret_cast<const Vec2*>(p); }
+inline void store2(double* p, Vec2 v) { *reinterpret_cast<Vec2*>(p) = v; }
+
 // Per-pair results of a chunk of the half list, one per thread: the force on the pair's first
 // particle, and the virial, energy and contact terms on sampled steps only. Also the thread's
 // halo: pairs whose second particle belongs to a later thread, added by that thread afterwards.
 struct PairChunk {
-  std::vector<double> fx, fy, wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+  std::vector<double> force;  // (fx, fy) of pair q at 2 q, 2 q + 1
+  std::vector<double> wxx, wxy, wyx, wyy, energy, repulsive, attractive;
   void reserve(std::size_t pairs, bool sample) {
-    if (fx.size() >= pairs && (!sample || wxx.size() >= pairs)) return;
-    for (auto* a : {&fx, &fy}) a->resize(pairs);
-    if (sample) {
+    if (force.size() < 2 * pairs) force.resize(2 * pairs);
+    if (sample && wxx.size() < pairs) {
       for (auto* a : {&wxx, &wxy, &wyx, &wyy, &energy, &repulsive, &attractive}) a->resize(pairs);
     }
   }
@@ -55,6 +61,7 @@ struct HaloPair {
 struct PairBuffer {
   std::vector<PairChunk> chunk;           // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
+  std::vector<double> force;              // (fx, fy) of particle i at 2 i, 2 i + 1, while summing
   std::vector<double> recordStore;        // packed kernel: (x, y, vx, vy) per particle
   double* records(std::size_t n) {        // 32-byte aligned
     recordStore.resize(4 * n + 4);
@@ -100,8 +107,7 @@ double pairKernel(const Potential& potential, const PairKernelInput& in, std::si
   const double* __restrict pairD = in.pairDiameter + begin;
   const std::int32_t* __restrict first = in.first + begin;
   const std::int32_t* __restrict second = in.second + begin;
-  double* __restrict bfx = out.fx.data();
-  double* __restrict bfy = out.fy.data();
+  double* __restrict bf = out.force.data();
   const LeesEdwardsBox box = in.box;
   const Potential pot = potential;
   const double cut = in.cutoffFactor, b = in.damping, jump = in.jump;
@@ -127,8 +133,8 @@ double pairKernel(const Potential& potential, const PairKernelInput& in, std::si
     const double fOverR = inside ? (pot.force(x, invD) - damping) * invR : 0.0;
     minX = std::min(minX, x);
     const double fx = fOverR * mi.dx, fy = fOverR * mi.dy;
-    bfx[p] = fx;
-    bfy[p] = fy;
+    bf[2 * p] = fx;
+    bf[2 * p + 1] = fy;
     if constexpr (kSample) {
       out.wxx[p] = mi.dx * fx;
       out.wxy[p] = mi.dx * fy;
@@ -179,8 +185,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));
   const std::int32_t* __restrict second = list.pairSecond();
-  double* __restrict fxAll = s.fx.data();
-  double* __restrict fyAll = s.fy.data();
+  buffer.force.resize(2 * n);
+  double* __restrict force = buffer.force.data();
   constexpr bool kPacked = Kernel::kPacked && !kSample;
   double* records = kPacked ? buffer.records(n) : nullptr;
   double minX = 1.0;
@@ -215,17 +221,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       } else {
         minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
       }
-      const double* __restrict cfx = out.fx.data();
-      const double* __restrict cfy = out.fy.data();
+      const double* __restrict chunkForce = out.force.data();
       const std::size_t* __restrict start = list.pairStarts();
       for (std::size_t i = i1; i-- > i0;) {
-        double ax = 0.0, ay = 0.0;
+        Vec2 a = {0.0, 0.0};
         double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, e = 0.0, rep = 0.0, att = 0.0;
         for (std::size_t p = start[i + 1]; p-- > start[i];) {
           const std::size_t q = p - p0;
-          const double pfx = cfx[q], pfy = cfy[q];
-          ax += pfx;
-          ay += pfy;
+          const Vec2 f = load2(chunkForce + 2 * q);
+          a += f;
           const auto j = static_cast<std::size_t>(second[p]);
           if constexpr (kSample) {
             // each pair counted half on each of its particles (r_ij F_ij is the same from both)
@@ -238,8 +242,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
             att += 0.5 * out.attractive[q];
           }
           if (j < end) {
-            fxAll[j] -= pfx;
-            fyAll[j] -= pfy;
+            store2(force + 2 * j, load2(force + 2 * j) - f);
             if constexpr (kSample) {
               sums->virialXX[j] += 0.5 * out.wxx[q];
               sums->virialXY[j] += 0.5 * out.wxy[q];
@@ -250,15 +253,14 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
               sums->attractive[j] += 0.5 * out.attractive[q];
             }
           } else if constexpr (kSample) {
-            halo.push_back({second[p], pfx, pfy, out.wxx[q], out.wxy[q], out.wyx[q], out.wyy[q],
+            halo.push_back({second[p], f[0], f[1], out.wxx[q], out.wxy[q], out.wyx[q], out.wyy[q],
                             out.energy[q], out.repulsive[q], out.attractive[q]});
           } else {
-            halo.push_back({second[p], pfx, pfy, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+            halo.push_back({second[p], f[0], f[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
           }
         }
         // nothing has been added to i yet: its partners of lower index come later
-        fxAll[i] = ax;
-        fyAll[i] = ay;
+        store2(force + 2 * i, a);
         if constexpr (kSample) {
           sums->virialXX[i] = wxx;
           sums->virialXY[i] = wxy;
@@ -277,8 +279,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       for (const HaloPair& h : buffer.halo[u]) {
         const auto j = static_cast<std::size_t>(h.second);
         if (j < begin || j >= end) continue;
-        fxAll[j] -= h.fx;
-        fyAll[j] -= h.fy;
+        force[2 * j] -= h.fx;
+        force[2 * j + 1] -= h.fy;
         if constexpr (kSample) {
           sums->virialXX[j] += 0.5 * h.wxx;
           sums->virialXY[j] += 0.5 * h.wxy;
@@ -290,6 +292,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         }
       }
     }
+    double* __restrict fx = s.fx.data();
+    double* __restrict fy = s.fy.data();
     if (halfKick > 0.0) {
       double* __restrict vx = s.vx.data();
       double* __restrict vy = s.vy.data();
@@ -297,11 +301,18 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       double poison = 0.0;
 #pragma omp simd reduction(+ : poison)
       for (std::size_t i = begin; i < end; ++i) {
-        vx[i] += halfKick * fxAll[i];
-        vy[i] += halfKick * fyAll[i];
+        fx[i] = force[2 * i];
+        fy[i] = force[2 * i + 1];
+        vx[i] += halfKick * fx[i];
+        vy[i] += halfKick * fy[i];
         poison += 0.0 * vx[i] + 0.0 * vy[i];
       }
       nonFinite = !(poison == 0.0);
+    } else {
+      for (std::size_t i = begin; i < end; ++i) {
+        fx[i] = force[2 * i];
+        fy[i] = force[2 * i + 1];
+      }
     }
   }
   PairForceResult result;

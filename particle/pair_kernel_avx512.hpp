@@ -46,8 +46,9 @@ double pairKernelAvx512(const Potential& pot, const double* rec, const Input& in
   const __m512d cut = _mm512_set1_pd(in.cutoffFactor), b = _mm512_set1_pd(in.damping);
   const __m512d jump = _mm512_set1_pd(in.jump);
   __m512d minX = one;
-  double* __restrict bfx = out.fx.data();
-  double* __restrict bfy = out.fy.data();
+  double* __restrict bf = out.force.data();
+  const __m512i low = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);  // fx0 fy0 ... fx3 fy3
+  const __m512i high = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
   for (std::size_t p = begin; p < end; p += 8) {
     const auto lanes = static_cast<unsigned>(std::min<std::size_t>(8, end - p));
     const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
@@ -92,8 +93,13 @@ double pairKernelAvx512(const Potential& pot, const double* rec, const Input& in
         _mm512_maskz_mov_pd(inside, _mm512_mul_pd(_mm512_sub_pd(pot.forceSimd(x, invD), damping), invR));
     // std::min(minX, x): x where x < minX
     minX = _mm512_mask_mov_pd(minX, _mm512_cmp_pd_mask(x, minX, _CMP_LT_OQ) & active, x);
-    _mm512_mask_storeu_pd(bfx + (p - begin), active, _mm512_mul_pd(fOverR, dx));
-    _mm512_mask_storeu_pd(bfy + (p - begin), active, _mm512_mul_pd(fOverR, dy));
+    const __m512d fx = _mm512_mul_pd(fOverR, dx), fy = _mm512_mul_pd(fOverR, dy);
+    // interleaved (fx, fy) per pair: lanes 2 l and 2 l + 1 of the two stores hold pair l
+    const unsigned doubles = 2 * lanes;
+    const auto first = static_cast<__mmask8>((1u << std::min(doubles, 8u)) - 1u);
+    const auto second = static_cast<__mmask8>((1u << (doubles > 8u ? doubles - 8u : 0u)) - 1u);
+    _mm512_mask_storeu_pd(bf + 2 * (p - begin), first, _mm512_permutex2var_pd(fx, low, fy));
+    _mm512_mask_storeu_pd(bf + 2 * (p - begin) + 8, second, _mm512_permutex2var_pd(fx, high, fy));
   }
   return _mm512_reduce_min_pd(minX);
 }
