@@ -59,8 +59,15 @@ int main(int argc, char** argv) {
       warmupSteps = std::atoll(argv[++a]);
     } else if (arg == "--skin" && a + 1 < argc) {
       skin = std::atof(argv[++a]);
-    } else {
+    } else if (!arg.empty() && arg.find_first_not_of("0123456789") == std::string::npos &&
+               std::atoll(arg.c_str()) >= 2) {
       sizes.push_back(std::atoll(arg.c_str()));
+    } else {
+      std::fprintf(stderr,
+                   "bench_particle: unknown argument '%s'; usage: bench_particle [N >= 2 ...] "
+                   "[--threads 1,2] [--work particle-steps] [--warmup steps] [--u U] [--skin S]\n",
+                   arg.c_str());
+      return 2;
     }
   }
   if (sizes.empty()) sizes = {1000, 20000, 100000, 1000000};
