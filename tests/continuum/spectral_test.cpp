@@ -21,20 +21,14 @@
 #include "continuum/spectral.hpp"
 #include "continuum/steady.hpp"
 #include "continuum/transient.hpp"
+#include "tests/continuum/problems.hpp"
 
 namespace rheoband::continuum {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SteadyProblem cubic(double kappa, double height, double rate) {
-  SteadyProblem p;
-  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
-  p.gradient.kappa0 = kappa;
-  p.height = height;
-  p.rate = rate;
-  return p;
-}
+using testing::cubicProblem;
 
 double modeAmplitude(const std::vector<double>& g, double mean, int mode) {
   const int n = static_cast<int>(g.size());
@@ -77,7 +71,7 @@ TEST(Spectral, LinearGrowthRateIsTheContinuumDispersionRelation) {
     const double k = 2.0 * kPi * mode / height, eps = 1e-4;
     std::vector<double> g0(n);
     for (int i = 0; i < n; ++i) g0[i] = rate + eps * std::cos(k * (i + 0.5) * height / n);
-    const auto p = cubic(kappa, height, rate);
+    const auto p = cubicProblem(kappa, height, rate);
     const double exact = -(k * k / rho) * (p.curve->slope(rate) + kappa * k * k);
     const double duration = 2.0 / std::abs(exact);  // e^{+-2}
     TransientOptions o;
@@ -105,7 +99,7 @@ TEST(Spectral, ExactTanhPairIsSteady) {
       const double y = (i + 0.5) * height / n;
       g[i] = 2.0 + std::tanh((y - 0.25 * height) / w) - std::tanh((y - 0.75 * height) / w) - 1.0;
     }
-    const auto s = spectralStresses(cubic(kappa, height, 2.0), g);
+    const auto s = spectralStresses(cubicProblem(kappa, height, 2.0), g);
     double dev = 0.0;
     for (double v : s) dev = std::max(dev, std::abs(v - 1.0));
     EXPECT_LT(dev, n == 256 ? 1e-6 : 1e-10) << n << " points";
@@ -114,7 +108,7 @@ TEST(Spectral, ExactTanhPairIsSteady) {
 
 TEST(Spectral, ConvergesSpectrallyAndConservesTheMeanToRoundOff) {
   const double kappa = 1e-2, height = 10.0, w = std::sqrt(2.0 * kappa);
-  const auto p = cubic(kappa, height, 2.0);
+  const auto p = cubicProblem(kappa, height, 2.0);
   TransientOptions o;
   o.endTime = 0.5;
   o.outputTimes = {0.05, 0.1, 0.2, 0.3, 0.4, 0.5};
@@ -151,7 +145,7 @@ TEST(Spectral, AgreesWithTheFiniteDifferencePath) {
   // from the spectral one (300 points, converged to ~1e-10) is its own discretization error and
   // shrinks by more than the factor 9 of second order when its grid is refined three times.
   const double kappa = 1e-2, height = 10.0, w = std::sqrt(2.0 * kappa);
-  const auto p = cubic(kappa, height, 2.0);
+  const auto p = cubicProblem(kappa, height, 2.0);
   TransientOptions o;
   o.endTime = 0.5;
   o.outputTimes = {0.5};
@@ -173,7 +167,7 @@ TEST(Spectral, StressesOfATrigonometricProfileAreExactForEveryKappaForm) {
   // spectral ones are exact (to round-off) once N resolves the products' modes.
   const double height = 10.0, q = 2.0 * kPi / height;
   for (KappaForm form : {KappaForm::kConstant, KappaForm::kDhont, KappaForm::kDivergence}) {
-    auto p = cubic(1e-2, height, 2.0);
+    auto p = cubicProblem(1e-2, height, 2.0);
     p.gradient.form = form;
     p.gradient.kappaSlope = 0.5;
     const int n = 64;
@@ -196,7 +190,7 @@ TEST(Spectral, NonConstantKappaFormsAgreeWithTheFiniteDifferencePath) {
   // The kappa(g) forms go through the generic right-hand side and Jacobian-vector product.
   const double height = 10.0, w = std::sqrt(2.0 * 1e-2);
   for (KappaForm form : {KappaForm::kDhont, KappaForm::kDivergence}) {
-    auto p = cubic(1e-2, height, 2.0);
+    auto p = cubicProblem(1e-2, height, 2.0);
     p.gradient.form = form;
     p.gradient.kappaSlope = 0.5;
     TransientOptions o;
@@ -216,7 +210,7 @@ TEST(Spectral, NonConstantKappaFormsAgreeWithTheFiniteDifferencePath) {
 }
 
 TEST(Spectral, RejectsTooFewPoints) {
-  EXPECT_THROW(integrateMomentumSpectral(cubic(1e-2, 10.0, 2.0), std::vector<double>(8, 2.0), {}),
+  EXPECT_THROW(integrateMomentumSpectral(cubicProblem(1e-2, 10.0, 2.0), std::vector<double>(8, 2.0), {}),
                std::invalid_argument);
 }
 

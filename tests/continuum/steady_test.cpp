@@ -10,19 +10,12 @@
 #include "continuum/periodic.hpp"
 #include "continuum/steady.hpp"
 #include "tests/continuum/reference.hpp"
+#include "tests/continuum/problems.hpp"
 
 namespace rheoband::continuum {
 namespace {
 
-// Cubic of the research note: a = delta = 1, g_m = 2, Sigma* = 1, so w = sqrt(2 kappa).
-SteadyProblem cubicProblem(double kappa, double height, double rate) {
-  SteadyProblem p;
-  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
-  p.gradient.kappa0 = kappa;
-  p.height = height;
-  p.rate = rate;
-  return p;
-}
+using testing::cubicProblem;
 
 double tanhWidth(double kappa) { return std::sqrt(2.0 * kappa); }
 

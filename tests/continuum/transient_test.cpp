@@ -11,20 +11,14 @@
 
 #include "continuum/steady.hpp"
 #include "continuum/transient.hpp"
+#include "tests/continuum/problems.hpp"
 
 namespace rheoband::continuum {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-SteadyProblem cubic(double kappa, double height, double rate) {
-  SteadyProblem p;
-  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
-  p.gradient.kappa0 = kappa;
-  p.height = height;
-  p.rate = rate;
-  return p;
-}
+using testing::cubicProblem;
 
 // Discrete energy of the fourth-order scheme: h sum W(g_i) - (kappa h / 2) g . D2 g with
 // W' = sigma (cubic: W = g + (x^4/4 - x^2/2), x = g - 2); s_i = dE/dg_i / h exactly.
@@ -56,7 +50,7 @@ TEST(Relaxation, LyapunovDecreasesAndMeanIsConserved) {
   for (double& v : g0) v = 2.0 + 0.05 * v;
   TransientOptions o;
   o.endTime = 200.0;
-  const auto r = relaxConstrained(cubic(kappa, height, 2.0), g0, o);
+  const auto r = relaxConstrained(cubicProblem(kappa, height, 2.0), g0, o);
   ASSERT_TRUE(r.message.empty()) << r.message;
   ASSERT_GE(r.snapshots.size(), 50u);
   Energy previous = energy(r.snapshots.front(), kappa, height);
@@ -94,7 +88,7 @@ TEST(Relaxation, LinearGrowthRateIsTheDiscreteDispersionRelation) {
   const double h = height / n, k = 2.0 * kPi * mode / height, eps = 1e-4;
   std::vector<double> g0(n);
   for (int i = 0; i < n; ++i) g0[i] = rate + eps * std::cos(k * (i + 0.5) * h);
-  const auto p = cubic(kappa, height, rate);
+  const auto p = cubicProblem(kappa, height, rate);
   TransientOptions o;
   o.endTime = 2.0;
   o.outputTimes = {2.0};
@@ -114,7 +108,7 @@ TEST(Momentum, LinearGrowthRateAndExactMeanRate) {
   const double h = height / n, k = 2.0 * kPi * mode / height, eps = 1e-6;
   std::vector<double> g0(n);
   for (int i = 0; i < n; ++i) g0[i] = rate + eps * std::cos(k * (i + 0.5) * h);
-  const auto p = cubic(kappa, height, rate);
+  const auto p = cubicProblem(kappa, height, rate);
   TransientOptions o;
   o.timeScale = rho;
   o.endTime = 1.0;  // linear regime: the mode grows by e^3.3
@@ -140,7 +134,7 @@ TEST(Momentum, SpinodalStartBandsWithExactMean) {
   TransientOptions o;
   o.endTime = 60.0;
   o.keepSnapshots = false;
-  const auto r = integrateMomentum(cubic(kappa, height, 2.0), g0, o);
+  const auto r = integrateMomentum(cubicProblem(kappa, height, 2.0), g0, o);
   ASSERT_TRUE(r.message.empty()) << r.message;
   const auto [mn, mx] = std::minmax_element(r.g.begin(), r.g.end());
   EXPECT_GT(*mx - *mn, 1.9);  // plateaus near 1 and 3
@@ -153,7 +147,7 @@ TEST(Relaxation, HomogeneousStartStaysHomogeneousAndSeedsAreReproducible) {
   TransientOptions o;
   o.endTime = 50.0;
   o.keepSnapshots = false;
-  const auto p = cubic(kappa, height, 2.0);
+  const auto p = cubicProblem(kappa, height, 2.0);
   const auto flat = relaxConstrained(p, std::vector<double>(n, 2.0), o);
   for (double v : flat.g) EXPECT_EQ(v, 2.0);  // a steady state: nothing may happen
   auto seeded = [&](std::uint64_t seed) {
@@ -172,7 +166,7 @@ TEST(Relaxation, MetastableWindowNeedsALargeEnoughNucleus) {
   // Gamma = 2.8 lies between the spinodal 2 + 1/sqrt(3) and the binodal 3: linearly stable.
   const double kappa = 1e-2, height = 10.0, rate = 2.8;
   const int n = 400;
-  const auto p = cubic(kappa, height, rate);
+  const auto p = cubicProblem(kappa, height, rate);
   TransientOptions o;
   o.endTime = 400.0;
   o.keepSnapshots = false;
@@ -241,7 +235,7 @@ TEST(Relaxation, FullPeriodicKluPathAgreesWithTheReducedSolver) {
 }
 
 TEST(Front, VelocityChangesSignAtTheSelectedStress) {
-  const auto p = cubic(1e-2, 10.0, 2.0);
+  const auto p = cubicProblem(1e-2, 10.0, 2.0);
   SteadyOptions grid;
   grid.cells = 400;
   const double up = frontVelocity(p, 1.02, 5.0, grid);
