@@ -156,6 +156,7 @@ struct PairForceResult {
 
 // Forces (and, with kSample, the pair sums) for the current positions; with halfKick > 0 also
 // the closing half kick v += halfKick f of velocity Verlet, fused to save a pass.
+// recordsCurrent: buffer.records() already holds the current (x, y, vx, vy) (packed kernel).
 //
 // The order of the sums is that of one thread walking the half list backwards: particle k adds
 // the pairs it is first of (partners in decreasing index), then those it is second of (partners
@@ -172,7 +173,7 @@ template <class Potential, bool kSample, class Kernel = GenericKernel>
 PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
-                                  double halfKick = 0.0) {
+                                  double halfKick = 0.0, bool recordsCurrent = false) {
   constexpr double kBlowUpOverlap = 0.1;  // r / d_ij below which the run is declared broken
   constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
@@ -197,7 +198,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     if constexpr (kPacked) {
-      for (std::size_t i = begin; i < end; ++i) {
+      // (unless the integrator wrote them with the positions: recordsCurrent)
+      for (std::size_t i = begin; i < end && !recordsCurrent; ++i) {
         records[4 * i] = s.x[i];
         records[4 * i + 1] = s.y[i];
         records[4 * i + 2] = s.vx[i];

@@ -1,11 +1,11 @@
 #include "particle/simulation.hpp"
 
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <fmt/format.h>
-#include <omp.h>
 
 namespace rheoband::particle {
 
@@ -14,12 +14,14 @@ namespace {
 // the memory order, so the sorts happen at fixed steps: a restarted run sorts where the
 // uninterrupted one did.
 constexpr long long kReorderSteps = 1000;
+constexpr std::size_t kDriftBlock = 512;  // particles per block of the drift loop
 
 // Sum of per-particle values in id order: the result does not depend on memory order.
 double sumById(const std::vector<double>& values, const ParticleState& s,
                std::vector<double>& scratch) {
   scratch.resize(values.size());
-  for (std::size_t i = 0; i < values.size(); ++i) scratch[static_cast<std::size_t>(s.id[i])] = values[i];
+  for (std::size_t i = 0; i < values.size(); ++i)
+    scratch[static_cast<std::size_t>(s.id[i])] = values[i];
   double total = 0.0;
   for (double v : scratch) total += v;
   return total;
@@ -27,7 +29,8 @@ double sumById(const std::vector<double>& values, const ParticleState& s,
 }  // namespace
 
 BlowUp::BlowUp(long long stepIndex, long long id, const std::string& what)
-    : std::runtime_error(fmt::format("blow-up at step {} (particle id {}): {}", stepIndex, id, what)),
+    : std::runtime_error(
+          fmt::format("blow-up at step {} (particle id {}): {}", stepIndex, id, what)),
       step(stepIndex),
       particleId(id) {}
 
@@ -57,26 +60,29 @@ void Simulation::setAffineVelocities() {
 }
 
 void Simulation::computeForces(bool sample) {
-  computeForces(sample, list_.needsRebuild(state_, box_), 0.0);
+  computeForces(sample, list_.needsRebuild(state_, box_), 0.0, false);
 }
 
-void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
+void Simulation::computeForces(bool sample, bool rebuild, double halfKick, bool recordsCurrent) {
   const bool reorder = step_ % kReorderSteps == 0;
   if (rebuild || reorder) list_.build(state_, box_, reorder);
+  recordsCurrent = recordsCurrent && !reorder;  // a reorder permutes the state, not the records
   if (sample) sums_.resize(state_.size());
   const ForceParams fp{system_.damping, rate_};
   PairForceResult result;
   auto& b = pairBuffer_;
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};
-    result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
-                    : computePairForces<SoftAttraction, false, FastestKernel>(pot, fp, state_, box_, list_, b,
-                                                                              nullptr, halfKick);
+    result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b,
+                                                              &sums_, halfKick)
+                    : computePairForces<SoftAttraction, false, FastestKernel>(
+                          pot, fp, state_, box_, list_, b, nullptr, halfKick, recordsCurrent);
   } else {
     const HarmonicRepulsion pot{};
-    result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b, &sums_, halfKick)
-                    : computePairForces<HarmonicRepulsion, false, FastestKernel>(pot, fp, state_, box_, list_, b,
-                                                                                 nullptr, halfKick);
+    result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b,
+                                                                 &sums_, halfKick)
+                    : computePairForces<HarmonicRepulsion, false, FastestKernel>(
+                          pot, fp, state_, box_, list_, b, nullptr, halfKick, recordsCurrent);
   }
   if (result.brokenId >= 0 && overlapCheck_) {
     throw BlowUp(step_, result.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
@@ -107,44 +113,57 @@ double Simulation::driftAndRemap() {
   const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
   double* __restrict cellShift = measure ? list_.cellShiftX() : noReference.data() + n;
   const double invLength = 1.0 / length, jumpDt = jump * dt;
+  double* __restrict records = FastestKernel::kPacked ? pairBuffer_.records(n) : nullptr;
   double maxD2 = 0.0;
   int escaped = 0;
 #pragma omp parallel num_threads(engineThreads(n)) reduction(| : escaped) reduction(max : maxD2)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-    // Branch-free (the loop vectorizes); a shift by 0 leaves a value unchanged, so this is
-    // exactly the branching form of the remap.
+    const std::size_t threadBegin = n * t / nt, threadEnd = n * (t + 1) / nt;
+    // in blocks, so that the packed kernel's records are written from L1 right after the drift
+    for (std::size_t begin = threadBegin; begin < threadEnd; begin += kDriftBlock) {
+      const std::size_t end = std::min(threadEnd, begin + kDriftBlock);
+      // Branch-free (the loop vectorizes); a shift by 0 leaves a value unchanged, so this is
+      // exactly the branching form of the remap.
 #pragma omp simd reduction(| : escaped) reduction(max : maxD2)
-    for (std::size_t i = begin; i < end; ++i) {
-      const double vxHalf = pvx[i] + half * pfx[i];
-      const double vy = pvy[i] + half * pfy[i];
-      double x = px[i] + dt * vxHalf;
-      double y = py[i] + dt * vy;
-      const double x0 = x;
-      // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
-      // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
-      // net crossings of y so far: in the sheared plane the particle streams faster than its
-      // image in the cell by that many velocity jumps
-      const double images = std::nearbyint(uy[i] * invLength);
-      const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
-      y -= crossed * length;
-      x -= crossed * offset;
-      uy[i] += crossed * length;
-      // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
-      x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
-      x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
-      // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
-      escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-      cellShift[i] += x0 - x;
-      ux[i] += (x0 - x) + images * jumpDt;
-      px[i] = x;
-      py[i] = y;
-      pvx[i] = vxHalf - crossed * jump;
-      pvy[i] = vy;
-      const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
-      maxD2 = std::max(maxD2, dx * dx + dy * dy);
+      for (std::size_t i = begin; i < end; ++i) {
+        const double vxHalf = pvx[i] + half * pfx[i];
+        const double vy = pvy[i] + half * pfy[i];
+        double x = px[i] + dt * vxHalf;
+        double y = py[i] + dt * vy;
+        const double x0 = x;
+        // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
+        // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
+        // net crossings of y so far: in the sheared plane the particle streams faster than its
+        // image in the cell by that many velocity jumps
+        const double images = std::nearbyint(uy[i] * invLength);
+        const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
+        y -= crossed * length;
+        x -= crossed * offset;
+        uy[i] += crossed * length;
+        // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
+        x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
+        x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
+        // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
+        escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
+        cellShift[i] += x0 - x;
+        ux[i] += (x0 - x) + images * jumpDt;
+        px[i] = x;
+        py[i] = y;
+        pvx[i] = vxHalf - crossed * jump;
+        pvy[i] = vy;
+        const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
+        maxD2 = std::max(maxD2, dx * dx + dy * dy);
+      }
+      if constexpr (FastestKernel::kPacked) {
+        for (std::size_t i = begin; i < end; ++i) {
+          records[4 * i] = px[i];
+          records[4 * i + 1] = py[i];
+          records[4 * i + 2] = pvx[i];
+          records[4 * i + 3] = pvy[i];
+        }
+      }
     }
   }
   if (!measure) maxD2 = std::numeric_limits<double>::infinity();
@@ -152,7 +171,8 @@ double Simulation::driftAndRemap() {
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
           std::max(std::abs(s.vx[i]), std::abs(s.vy[i])) * dt >= 0.5 * length) {
-        throw BlowUp(step_ + 1, s.id[i], "a particle moved more than half a box length in one step");
+        throw BlowUp(step_ + 1, s.id[i],
+                     "a particle moved more than half a box length in one step");
       }
     }
     throw BlowUp(step_ + 1, -1, "a particle left the cell");
@@ -174,7 +194,7 @@ void Simulation::step(bool sample) {
   const double maxDisplacement2 = driftAndRemap();
   ++step_;
   // forces, then the closing half kick in the same pass (stops at a non-finite velocity)
-  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt);
+  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt, true);
 }
 
 Thermo Simulation::thermo() const {

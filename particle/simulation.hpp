@@ -67,7 +67,8 @@ class Simulation {
  private:
   // First half kick, drift, remap; returns the largest squared displacement since the list build.
   double driftAndRemap();
-  void computeForces(bool sample, bool rebuild, double halfKick);
+  // recordsCurrent: the drift has just written the packed kernel's records
+  void computeForces(bool sample, bool rebuild, double halfKick, bool recordsCurrent);
   void checkFinite() const;
 
   SystemParams system_;
