@@ -76,13 +76,12 @@ double interpolate(const std::vector<double>& g, double height, double y) {
   return sum;
 }
 
-void steadyCubic() {
-  SteadyProblem p;
-  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
-  p.gradient.kappa0 = 1e-2;
-  const double w = std::sqrt(2.0 * p.gradient.kappa0);
-  p.height = 70.0 * w;
-  p.rate = 2.0;
+
+// The steady solver over the benchmark's grids and tolerances: errors of the selected stress,
+// of the half profile (against exactRate(result, k) at the k-th half-cell) and of the width.
+template <class ExactRate>
+void sweepSteady(const char* name, const SteadyProblem& p, double exactStress, double exactWidth,
+                 ExactRate exactRate) {
   for (int cells : gClustering > 0.0 ? kMappedGrids : kGrids) {
     for (double tol : {1e-6, 1e-9, 1e-12}) {
       SteadyOptions o;
@@ -94,13 +93,24 @@ void steadyCubic() {
       const double sec = bestSeconds([&] { r = solveSteady(p, o); });
       double ep = 0.0;
       for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
-        const double y = r.halfY[k];
-        ep = std::max(ep, std::abs(r.halfRates[k] - (2.0 + std::tanh((0.25 * p.height - y) / w))));
+        ep = std::max(ep, std::abs(r.halfRates[k] - exactRate(r, k)));
       }
-      line("steady-cubic", cells, tol, std::abs(r.selectedStress - 1.0), ep,
-           std::abs(r.interfaceWidth / w - 1.0), sec);
+      line(name, cells, tol, std::abs(r.selectedStress - exactStress), ep,
+           std::abs(r.interfaceWidth / exactWidth - 1.0), sec);
     }
   }
+}
+
+void steadyCubic() {
+  SteadyProblem p;
+  p.curve = std::make_shared<CubicCurve>(1.0, 1.0, 1.0, 2.0);
+  p.gradient.kappa0 = 1e-2;
+  const double w = std::sqrt(2.0 * p.gradient.kappa0);
+  p.height = 70.0 * w;
+  p.rate = 2.0;
+  sweepSteady("steady-cubic", p, 1.0, w, [&](const SteadyResult& r, std::size_t k) {
+    return 2.0 + std::tanh((0.25 * p.height - r.halfY[k]) / w);
+  });
 }
 
 void writeProfile(const std::string& path, double height, const std::vector<double>& g,
@@ -127,24 +137,10 @@ void steadyBump(const std::string& refDir) {
     writeProfile(refDir + "/bump_reference.txt", p.height / 2.0, ref.halfRates, ref.selectedStress,
                  ref.interfaceWidth);
   }
-  for (int cells : gClustering > 0.0 ? kMappedGrids : kGrids) {
-    for (double tol : {1e-6, 1e-9, 1e-12}) {
-      SteadyOptions o;
-      o.cells = cells;
-      o.tolerance = tol;
-      o.clustering = gClustering;
-      o.clusterWidth = gClusterWidth;
-      SteadyResult r;
-      const double sec = bestSeconds([&] { r = solveSteady(p, o); });
-      double ep = 0.0;
-      for (std::size_t k = 0; k < r.halfRates.size(); ++k) {
-        ep = std::max(ep, std::abs(r.halfRates[k] - interpolate(ref.halfRates, 0.5 * p.height,
-                                                                r.halfY[k])));
-      }
-      line("steady-bump", cells, tol, std::abs(r.selectedStress - ref.selectedStress), ep,
-           std::abs(r.interfaceWidth / ref.interfaceWidth - 1.0), sec);
-    }
-  }
+  sweepSteady("steady-bump", p, ref.selectedStress, ref.interfaceWidth,
+              [&](const SteadyResult& r, std::size_t k) {
+                return interpolate(ref.halfRates, 0.5 * p.height, r.halfY[k]);
+              });
 }
 
 // g0 = 2 + 0.9 [tanh((y - L/4)/(1.5 w)) - tanh((y - 3L/4)/(1.5 w)) - 1], L = 10, w = sqrt(2 kappa).
