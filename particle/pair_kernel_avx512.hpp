@@ -11,7 +11,22 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "particle/potential.hpp"
+
 namespace rheoband::particle {
+
+// The potentials' force(x, invD) on eight lanes: the same operations in the same order.
+inline __m512d forceSimd(const HarmonicRepulsion&, __m512d x, __m512d invD) {
+  return _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_sub_pd(_mm512_set1_pd(1.0), x)), invD);
+}
+inline __m512d forceSimd(const SoftAttraction& pot, __m512d x, __m512d invD) {
+  const __m512d repulsive =
+      _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_sub_pd(_mm512_set1_pd(1.0), x)), invD);
+  const __m512d attractive = _mm512_mul_pd(
+      _mm512_mul_pd(_mm512_set1_pd(-2.0), _mm512_sub_pd(_mm512_set1_pd(1.0 + 2.0 * pot.u), x)), invD);
+  const __mmask8 near = _mm512_cmp_pd_mask(x, _mm512_set1_pd(1.0 + pot.u), _CMP_LT_OQ);
+  return _mm512_mask_blend_pd(near, attractive, repulsive);
+}
 
 // Eight records (x, y, vx, vy) at rec + 4 idx[l], as four vectors of the eight lanes.
 inline void loadRecords(const double* rec, const std::int32_t* idx, __m512d& x, __m512d& y,
@@ -90,7 +105,7 @@ double pairKernelAvx512(const Potential& pot, const double* rec, const Input& in
         _mm512_mul_pd(_mm512_mul_pd(b, _mm512_add_pd(_mm512_mul_pd(dvx, dx), _mm512_mul_pd(dvy, dy))),
                       invR));
     const __m512d fOverR =
-        _mm512_maskz_mov_pd(inside, _mm512_mul_pd(_mm512_sub_pd(pot.forceSimd(x, invD), damping), invR));
+        _mm512_maskz_mov_pd(inside, _mm512_mul_pd(_mm512_sub_pd(forceSimd(pot, x, invD), damping), invR));
     // std::min(minX, x): x where x < minX
     minX = _mm512_mask_mov_pd(minX, _mm512_cmp_pd_mask(x, minX, _CMP_LT_OQ) & active, x);
     const __m512d fx = _mm512_mul_pd(fOverR, dx), fy = _mm512_mul_pd(fOverR, dy);

@@ -4,8 +4,6 @@
 // force(x, invD) returns -dV/dr (positive = repulsive); energy(x) returns V.
 // The neighbour loop, the virial and the minimum image are written once in pair_forces.hpp.
 
-#include "particle/simd.hpp"
-
 namespace rheoband::particle {
 
 // u = 0: V = (1 - x)^2 for x < 1. No attraction branch is evaluated.
@@ -13,12 +11,6 @@ struct HarmonicRepulsion {
   double cutoff() const { return 1.0; }  // in units of d_ij
   double force(double x, double invD) const { return 2.0 * (1.0 - x) * invD; }
   double energy(double x) const { return (1.0 - x) * (1.0 - x); }
-#if defined(__AVX512F__)
-  // force() on eight lanes, the same operations in the same order (pair_kernel_avx512.hpp)
-  __m512d forceSimd(__m512d x, __m512d invD) const {
-    return _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_sub_pd(_mm512_set1_pd(1.0), x)), invD);
-  }
-#endif
 };
 
 // u > 0, eq. (1):
@@ -36,16 +28,6 @@ struct SoftAttraction {
     const double gap = 1.0 + 2.0 * u - x;
     return x < 1.0 + u ? (1.0 - x) * (1.0 - x) - 2.0 * u * u : -gap * gap;
   }
-#if defined(__AVX512F__)
-  __m512d forceSimd(__m512d x, __m512d invD) const {
-    const __m512d repulsive =
-        _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_sub_pd(_mm512_set1_pd(1.0), x)), invD);
-    const __m512d attractive = _mm512_mul_pd(
-        _mm512_mul_pd(_mm512_set1_pd(-2.0), _mm512_sub_pd(_mm512_set1_pd(1.0 + 2.0 * u), x)), invD);
-    const __mmask8 near = _mm512_cmp_pd_mask(x, _mm512_set1_pd(1.0 + u), _CMP_LT_OQ);
-    return _mm512_mask_blend_pd(near, attractive, repulsive);
-  }
-#endif
 };
 
 }  // namespace rheoband::particle
