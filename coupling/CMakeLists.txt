@@ -38,7 +38,7 @@ target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 
 # Observables on existing LAMMPS dumps: `rheoband analyze`.
 if(RHEOBAND_OBSERVABLES)
-  target_sources(rheoband_coupling PRIVATE band.cpp pipeline.cpp)
+  target_sources(rheoband_coupling PRIVATE band.cpp band_fraction.cpp pipeline.cpp)
   target_compile_definitions(rheoband_coupling PRIVATE RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp cli/cmd_compare.cpp)
   target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)

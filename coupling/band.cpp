@@ -11,6 +11,7 @@
 #include <hdf5.h>
 #include <omp.h>
 
+#include "coupling/band_fraction.hpp"
 #include "coupling/particle_scene.hpp"
 #include "coupling/hdf5_output.hpp"
 #include "coupling/shear_summary.hpp"
@@ -159,6 +160,15 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
                                {"banded", bands[k].fits[w].banded}});
           }
           point["band"]["centre_series"] = centres;
+          // model-free fraction (coupling/band_fraction.hpp): for interfaces too wide for the fit
+          const ThresholdFraction tf =
+              thresholdFraction(centredWindowProfiles(profiles[k], bands[k], length), length);
+          point["band_threshold"] = {{"banded", tf.banded},
+                                     {"fraction_high", meanSem(tf.fraction, tf.fractionSem)},
+                                     {"rate_low", meanSem(tf.gLow, tf.gLowSem)},
+                                     {"rate_high", meanSem(tf.gHigh, tf.gHighSem)},
+                                     {"windows", tf.windows},
+                                     {"resamples", tf.resamples}};
           point["profile"] = {{"y", bands[k].centredY},
                               {"local_rate", bands[k].centredRate},
                               {"local_rate_sem", bands[k].centredRateSem}};

@@ -154,6 +154,15 @@ Json compareRuns(const Json& prediction, const Json& band) {
     row["measured_width"] = measuredBanded ? mb["interface_width"] : meanSem(NAN, NAN);
     const double df = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction"]);
     row["fraction_difference"] = std::isfinite(df) ? Json(df) : Json(nullptr);
+    // the model-free measure (coupling/band_fraction.hpp), beside the tanh-pair one
+    if (m.contains("band_threshold")) {
+      const Json& t = m["band_threshold"];
+      row["measured_banded_threshold"] = t["banded"];
+      // as for the fit: a profile the criteria do not call banded has no fraction to compare
+      row["measured_fraction_threshold"] = t["banded"].get<bool>() ? t["fraction_high"] : meanSem(NAN, NAN);
+      const double dt = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction_threshold"]);
+      row["fraction_difference_threshold"] = std::isfinite(dt) ? Json(dt) : Json(nullptr);
+    }
     rows.push_back(row);
   }
   return rows;
