@@ -17,6 +17,7 @@
 #include "coupling/shear_summary.hpp"
 #include "particle/observables/band_analysis.hpp"
 #include "particle/observables/flow_profiles.hpp"
+#include "particle/threads.hpp"
 
 namespace rheoband::coupling {
 
@@ -118,6 +119,8 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
                                             std::min<int>(workers, static_cast<int>(runs)));
   auto work = [&]() {
     omp_set_num_threads(threadsPerRun);
+    // the threads the engine really uses (fewer than threadsPerRun for small N: particle/threads.hpp)
+    const int engineThreads = particle::engineThreads(static_cast<std::size_t>(ps.system.n));
     for (std::size_t r = next++; r < runs; r = next++) {
       try {
         const std::string dir = (std::filesystem::path(outDir) / fmt::format("run_{:02d}", r)).string();
@@ -172,7 +175,8 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           point["profile"] = {{"y", bands[k].centredY},
                               {"local_rate", bands[k].centredRate},
                               {"local_rate_sem", bands[k].centredRateSem}};
-          point["cpu_seconds"] = run.wallSeconds * threadsPerRun;
+          point["cpu_seconds"] = run.wallSeconds * engineThreads;
+          point["threads"] = engineThreads;
           points[k] = point;
         }
       } catch (const std::exception& e) {
