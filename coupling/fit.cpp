@@ -20,9 +20,6 @@ using Eigen::VectorXd;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A window of the best fit counts as supported by the data when at least this fraction of the
-// parameter sets drawn from the covariance has one too.
-constexpr double kMinWindowSupport = 0.5;
 
 // Standard normals from a fixed generator and Box-Muller, so that resamples are the same on
 // every standard library (std::normal_distribution is implementation-defined).

@@ -55,6 +55,10 @@ std::optional<UnstableWindow> findUnstableWindow(
     double overlapLo = 0.0, double overlapHi = std::numeric_limits<double>::infinity());
 
 // The window of the best-fit parameters with its spread over parametric resamples.
+// A window of the best fit counts as supported by the data when at least this fraction of the
+// parameter sets drawn from the covariance has one too.
+inline constexpr double kMinWindowSupport = 0.5;
+
 struct WindowEstimate {
   UnstableWindow best;  // at the best-fit parameters
   double lowSem = 0.0;  // standard deviation of `low` over resamples that have a window

@@ -200,6 +200,17 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   const FitOptions fitOptions = fitOptionsFromScene(scene);
   const FitReport report = runFit((out / "flowcurve").string(), (out / "fit").string(), fitOptions);
   const auto curve = loadFittedCurve((out / "fit" / "flow_curve.json").string());
+  for (const ModelFit& f : report.fits) {
+    if (f.model != report.bestNonMonotonic || !f.window || f.window->draws == 0) continue;
+    if (f.window->fractionWithWindow < kMinWindowSupport) {
+      std::fprintf(stderr,
+                   "pipeline: warning: the unstable window of %s is in %.0f %% of %d resampled fits "
+                   "(supported from %.0f %%): the prediction rests on a window the data do not "
+                   "support\n",
+                   f.model.c_str(), 100.0 * f.window->fractionWithWindow, f.window->draws,
+                   100.0 * kMinWindowSupport);
+    }
+  }
   // 3. large-system height and the rates to compare
   const ParticleScene ps = readParticleScene(scene, true);
   particle::SystemParams large = ps.system;
