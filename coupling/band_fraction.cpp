@@ -22,15 +22,6 @@ double meanOfShare(std::vector<double> sorted, double share, bool top) {
   return s / static_cast<double>(count);
 }
 
-double stdDev(const std::vector<double>& v) {
-  if (v.size() < 2) return kNan;
-  double m = 0.0;
-  for (double x : v) m += x;
-  m /= static_cast<double>(v.size());
-  double s = 0.0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
 
 std::vector<double> meanProfile(const std::vector<std::vector<double>>& windows,
                                 const std::vector<std::size_t>& pick) {
@@ -49,6 +40,16 @@ std::vector<double> meanProfile(const std::vector<std::vector<double>>& windows,
 }
 
 }  // namespace
+
+double sampleStdDev(const std::vector<double>& v) {
+  if (v.size() < 2) return kNan;
+  double m = 0.0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
 
 void thresholdFractionOfProfile(const std::vector<double>& g, double length, const ThresholdOptions& options,
                                 double& fraction, double& gLow, double& gHigh) {
@@ -105,10 +106,10 @@ ThresholdFraction thresholdFraction(const std::vector<std::vector<double>>& cent
     }
     r.resamples = options.resamples;
   }
-  r.fractionSem = stdDev(f);
-  r.gLowSem = stdDev(lo);
-  r.gHighSem = stdDev(hi);
-  r.contrastSem = stdDev(contrast);
+  r.fractionSem = sampleStdDev(f);
+  r.gLowSem = sampleStdDev(lo);
+  r.gHighSem = sampleStdDev(hi);
+  r.contrastSem = sampleStdDev(contrast);
   const double c = r.gHigh - r.gLow;
   r.banded = c > options.minContrast * avg && std::isfinite(r.contrastSem) && c > 3.0 * r.contrastSem &&
              r.fraction >= options.minFraction && r.fraction <= 1.0 - options.minFraction;

@@ -21,6 +21,9 @@
 
 namespace rheoband::coupling {
 
+// Sample standard deviation (n - 1); NaN below two values.
+double sampleStdDev(const std::vector<double>& v);
+
 struct ThresholdFraction {
   double fraction = 0.0, fractionSem = 0.0;
   double gLow = 0.0, gLowSem = 0.0, gHigh = 0.0, gHighSem = 0.0;

@@ -11,6 +11,7 @@
 
 #include "continuum/steady.hpp"
 #include "coupling/band.hpp"
+#include "coupling/band_fraction.hpp"
 #include "coupling/continuum_scene.hpp"
 #include "coupling/default_scenes.hpp"
 #include "coupling/flowcurve.hpp"
@@ -29,15 +30,6 @@ continuum::SteadyProblem problemFor(const FittedCurve& fit, double height, doubl
   return p;
 }
 
-double stdDev(const std::vector<double>& v) {
-  if (v.size() < 2) return NAN;
-  double m = 0;
-  for (double x : v) m += x;
-  m /= static_cast<double>(v.size());
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
 
 const Json* findByRate(const Json& list, double rate) {
   for (const auto& p : list) {
@@ -99,11 +91,11 @@ Json predictBands(const FittedCurve& fit, const PredictionRequest& request) {
     j["rate"] = r.rate;
     j["banded"] = r.banded;
     j["message"] = r.message;
-    j["selected_stress"] = meanSem(r.selectedStress, stdDev(stress[k]));
-    j["rate_low"] = meanSem(r.rateLow, stdDev(low[k]));
-    j["rate_high"] = meanSem(r.rateHigh, stdDev(high[k]));
-    j["fraction_high"] = meanSem(r.banded ? r.fractionHigh : 0.0, stdDev(fraction[k]));
-    j["interface_width"] = meanSem(r.banded ? r.interfaceWidth : NAN, stdDev(width[k]));
+    j["selected_stress"] = meanSem(r.selectedStress, sampleStdDev(stress[k]));
+    j["rate_low"] = meanSem(r.rateLow, sampleStdDev(low[k]));
+    j["rate_high"] = meanSem(r.rateHigh, sampleStdDev(high[k]));
+    j["fraction_high"] = meanSem(r.banded ? r.fractionHigh : 0.0, sampleStdDev(fraction[k]));
+    j["interface_width"] = meanSem(r.banded ? r.interfaceWidth : NAN, sampleStdDev(width[k]));
     j["profile"] = {{"y", r.y}, {"g", r.g}};
     j["solver"] = {{"newton_iterations", r.newtonIterations}, {"cells", r.cells},
                    {"residual", r.residual}, {"wall_seconds", r.wallSeconds}};
