@@ -18,6 +18,21 @@
 
 namespace rheoband::particle {
 
+// The sampled terms of one pair: its virial r_ij,a F_ij,b, energy V(r_ij) and contact kind.
+struct PairTerms {
+  double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, energy = 0.0, repulsive = 0.0, attractive = 0.0;
+  // each pair counts half on each of its particles (r_ij F_ij is the same from both sides)
+  void addHalf(const PairTerms& t) {
+    wxx += 0.5 * t.wxx;
+    wxy += 0.5 * t.wxy;
+    wyx += 0.5 * t.wyx;
+    wyy += 0.5 * t.wyy;
+    energy += 0.5 * t.energy;
+    repulsive += 0.5 * t.repulsive;
+    attractive += 0.5 * t.attractive;
+  }
+};
+
 // Per-particle pair sums of one force evaluation; each pair counted half on each particle.
 struct PairSums {
   std::vector<double> virialXX, virialXY, virialYX, virialYY;  // sum 1/2 r_ij,a F_ij,b
@@ -27,6 +42,23 @@ struct PairSums {
     for (auto* a : {&virialXX, &virialXY, &virialYX, &virialYY, &energy, &repulsive, &attractive}) {
       a->assign(n, 0.0);
     }
+  }
+  PairTerms at(std::size_t i) const {
+    return {virialXX[i], virialXY[i], virialYX[i], virialYY[i], energy[i], repulsive[i], attractive[i]};
+  }
+  void set(std::size_t i, const PairTerms& t) {
+    virialXX[i] = t.wxx;
+    virialXY[i] = t.wxy;
+    virialYX[i] = t.wyx;
+    virialYY[i] = t.wyy;
+    energy[i] = t.energy;
+    repulsive[i] = t.repulsive;
+    attractive[i] = t.attractive;
+  }
+  void addHalf(std::size_t i, const PairTerms& t) {
+    PairTerms sum = at(i);
+    sum.addHalf(t);
+    set(i, sum);
   }
 };
 
@@ -47,6 +79,9 @@ inline void store2(double* p, Vec2 v) { *reinterpret_cast<Vec2*>(p) = v; }
 struct PairChunk {
   std::vector<double> force;  // (fx, fy) of pair q at 2 q, 2 q + 1
   std::vector<double> wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+  PairTerms terms(std::size_t q) const {
+    return {wxx[q], wxy[q], wyx[q], wyy[q], energy[q], repulsive[q], attractive[q]};
+  }
   void reserve(std::size_t pairs, bool sample) {
     if (force.size() < 2 * pairs) force.resize(2 * pairs);
     if (sample && wxx.size() < pairs) {
@@ -56,7 +91,8 @@ struct PairChunk {
 };
 struct HaloPair {
   std::int32_t second;
-  double fx, fy, wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+  double fx, fy;
+  PairTerms terms;  // sampled steps only
 };
 struct PairBuffer {
   std::vector<PairChunk> chunk;           // per thread
@@ -227,51 +263,27 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       const std::size_t* __restrict start = list.pairStarts();
       for (std::size_t i = i1; i-- > i0;) {
         Vec2 a = {0.0, 0.0};
-        double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, e = 0.0, rep = 0.0, att = 0.0;
+        PairTerms own;
         for (std::size_t p = start[i + 1]; p-- > start[i];) {
           const std::size_t q = p - p0;
           const Vec2 f = load2(chunkForce + 2 * q);
           a += f;
           const auto j = static_cast<std::size_t>(second[p]);
+          PairTerms terms;
           if constexpr (kSample) {
-            // each pair counted half on each of its particles (r_ij F_ij is the same from both)
-            wxx += 0.5 * out.wxx[q];
-            wxy += 0.5 * out.wxy[q];
-            wyx += 0.5 * out.wyx[q];
-            wyy += 0.5 * out.wyy[q];
-            e += 0.5 * out.energy[q];
-            rep += 0.5 * out.repulsive[q];
-            att += 0.5 * out.attractive[q];
+            terms = out.terms(q);
+            own.addHalf(terms);
           }
           if (j < end) {
             store2(force + 2 * j, load2(force + 2 * j) - f);
-            if constexpr (kSample) {
-              sums->virialXX[j] += 0.5 * out.wxx[q];
-              sums->virialXY[j] += 0.5 * out.wxy[q];
-              sums->virialYX[j] += 0.5 * out.wyx[q];
-              sums->virialYY[j] += 0.5 * out.wyy[q];
-              sums->energy[j] += 0.5 * out.energy[q];
-              sums->repulsive[j] += 0.5 * out.repulsive[q];
-              sums->attractive[j] += 0.5 * out.attractive[q];
-            }
-          } else if constexpr (kSample) {
-            halo.push_back({second[p], f[0], f[1], out.wxx[q], out.wxy[q], out.wyx[q], out.wyy[q],
-                            out.energy[q], out.repulsive[q], out.attractive[q]});
+            if constexpr (kSample) sums->addHalf(j, terms);
           } else {
-            halo.push_back({second[p], f[0], f[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+            halo.push_back({second[p], f[0], f[1], terms});
           }
         }
         // nothing has been added to i yet: its partners of lower index come later
         store2(force + 2 * i, a);
-        if constexpr (kSample) {
-          sums->virialXX[i] = wxx;
-          sums->virialXY[i] = wxy;
-          sums->virialYX[i] = wyx;
-          sums->virialYY[i] = wyy;
-          sums->energy[i] = e;
-          sums->repulsive[i] = rep;
-          sums->attractive[i] = att;
-        }
+        if constexpr (kSample) sums->set(i, own);
       }
       i1 = i0;
     }
@@ -283,15 +295,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         if (j < begin || j >= end) continue;
         force[2 * j] -= h.fx;
         force[2 * j + 1] -= h.fy;
-        if constexpr (kSample) {
-          sums->virialXX[j] += 0.5 * h.wxx;
-          sums->virialXY[j] += 0.5 * h.wxy;
-          sums->virialYX[j] += 0.5 * h.wyx;
-          sums->virialYY[j] += 0.5 * h.wyy;
-          sums->energy[j] += 0.5 * h.energy;
-          sums->repulsive[j] += 0.5 * h.repulsive;
-          sums->attractive[j] += 0.5 * h.attractive;
-        }
+        if constexpr (kSample) sums->addHalf(j, h.terms);
       }
     }
     double* __restrict fx = s.fx.data();
