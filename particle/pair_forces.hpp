@@ -3,12 +3,12 @@
 // damping of eq. (2), and (only when asked) the per-particle virial, energy and contact counts.
 // The Lees-Edwards minimum image comes from LeesEdwardsBox; across the y boundary the image of j
 // moves with the velocity jump rate * L, which enters the damping.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <omp.h>
 
 #include "particle/box.hpp"
 #include "particle/neighbor_list.hpp"
@@ -20,7 +20,8 @@ namespace rheoband::particle {
 
 // The sampled terms of one pair: its virial r_ij,a F_ij,b, energy V(r_ij) and contact kind.
 struct PairTerms {
-  double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, energy = 0.0, repulsive = 0.0, attractive = 0.0;
+  double wxx = 0.0, wxy = 0.0, wyx = 0.0, wyy = 0.0, energy = 0.0, repulsive = 0.0,
+         attractive = 0.0;
   // each pair counts half on each of its particles (r_ij F_ij is the same from both sides)
   void addHalf(const PairTerms& t) {
     wxx += 0.5 * t.wxx;
@@ -44,7 +45,8 @@ struct PairSums {
     }
   }
   PairTerms at(std::size_t i) const {
-    return {virialXX[i], virialXY[i], virialYX[i], virialYY[i], energy[i], repulsive[i], attractive[i]};
+    return {virialXX[i], virialXY[i],  virialYX[i],  virialYY[i],
+            energy[i],   repulsive[i], attractive[i]};
   }
   void set(std::size_t i, const PairTerms& t) {
     virialXX[i] = t.wxx;
@@ -63,22 +65,35 @@ struct PairSums {
 };
 
 struct ForceParams {
-  double damping;    // b
-  double rate;       // imposed shear rate, for the image velocity across the y boundary
+  double damping;  // b
+  double rate;     // imposed shear rate, for the image velocity across the y boundary
 };
 
 // (x, y) in one register: the per-particle sums add both components in one instruction (the
 // same IEEE operation on each lane as two scalar additions).
 typedef double Vec2 __attribute__((vector_size(16), aligned(8), may_alias));
-inline Vec2 load2(const double* p) { return *reinterpret_cast<const Vec2*>(p); }
-inline void store2(double* p, Vec2 v) { *reinterpret_cast<Vec2*>(p) = v; }
+inline Vec2 load2(const double* p) {
+  return *reinterpret_cast<const Vec2*>(p);
+}
+inline void store2(double* p, Vec2 v) {
+  *reinterpret_cast<Vec2*>(p) = v;
+}
 
 // Per-pair results of a chunk of the half list, one per thread: the force on the pair's first
 // particle, and the virial, energy and contact terms on sampled steps only. Also the thread's
 // halo: pairs whose second particle belongs to a later thread, added by that thread afterwards.
 struct PairChunk {
-  std::vector<double> force;  // (fx, fy) of pair q at 2 q, 2 q + 1
+  std::vector<double> force;  // (fx, fy) of pair q at 2 q, 2 q + 1 (packed kernel: near pair q)
   std::vector<double> wxx, wxy, wyx, wyy, energy, repulsive, attractive;
+  // packed kernel: the chunk's pairs inside the cutoff (list index, separation, relative
+  // velocity, d_ij), with 8 spare slots for whole-vector stores
+  std::vector<std::int32_t> nearPair;
+  std::vector<double> nearDx, nearDy, nearDvx, nearDvy, nearD;
+  void reserveNear(std::size_t pairs) {
+    if (nearPair.size() >= pairs + 8) return;
+    nearPair.resize(pairs + 8);
+    for (auto* a : {&nearDx, &nearDy, &nearDvx, &nearDvy, &nearD}) a->resize(pairs + 8);
+  }
   PairTerms terms(std::size_t q) const {
     return {wxx[q], wxy[q], wyx[q], wyy[q], energy[q], repulsive[q], attractive[q]};
   }
@@ -95,11 +110,11 @@ struct HaloPair {
   PairTerms terms;  // sampled steps only
 };
 struct PairBuffer {
-  std::vector<PairChunk> chunk;           // per thread
+  std::vector<PairChunk> chunk;             // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
-  std::vector<double> force;              // (fx, fy) of particle i at 2 i, 2 i + 1, while summing
-  std::vector<double> recordStore;        // packed kernel: (x, y, vx, vy) per particle
-  double* records(std::size_t n) {        // 32-byte aligned
+  std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1, while summing
+  std::vector<double> recordStore;          // packed kernel: (x, y, vx, vy) per particle
+  double* records(std::size_t n) {          // 32-byte aligned
     recordStore.resize(4 * n + 4);
     const auto address = reinterpret_cast<std::uintptr_t>(recordStore.data());
     return recordStore.data() + ((32 - address % 32) % 32) / sizeof(double);
@@ -210,14 +225,14 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
                                   double halfKick = 0.0, bool recordsCurrent = false) {
-  constexpr double kBlowUpOverlap = 0.1;  // r / d_ij below which the run is declared broken
+  constexpr double kBlowUpOverlap = 0.1;        // r / d_ij below which the run is declared broken
   constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
   const std::size_t pairs = list.pairCount();
-  const PairKernelInput in{s.x.data(),        s.y.data(),         s.vx.data(),
-                           s.vy.data(),       list.pairFirst(),   list.pairSecond(),
-                           list.pairDiameter(), box,              potential.cutoff(),
-                           fp.damping,        fp.rate * box.length()};
+  const PairKernelInput in{
+      s.x.data(),         s.y.data(),        s.vx.data(),           s.vy.data(),
+      list.pairFirst(),   list.pairSecond(), list.pairDiameter(),   box,
+      potential.cutoff(), fp.damping,        fp.rate * box.length()};
   const int threads = engineThreads(n);
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));
@@ -250,40 +265,62 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       const std::size_t i0 = i1 - std::min(kChunkParticles, i1 - begin);
       const std::size_t p0 = list.pairStart(i0), p1 = list.pairStart(i1);
       out.reserve(p1 - p0, kSample);
+      const std::size_t* __restrict start = list.pairStarts();
       if constexpr (kPacked) {
 #if defined(__AVX512F__)
-        minX = std::min(minX, pairKernelAvx512(potential, records, in, p0, p1, out));
+        // only the pairs inside the cutoff are computed and added: the others add exact zeros.
+        // Nothing has been added to the chunk's particles yet (their partners of higher index
+        // added to themselves; those of lower index come later), so they start from zero, and
+        // walking the near pairs backwards gives every particle the one-thread order.
+        out.reserveNear(p1 - p0);
+        const std::size_t near = selectNearPairs(records, in, p0, p1, pairs, out);
+        minX = std::min(minX, nearPairForces(potential, fp.damping, near, out));
+        std::fill(force + 2 * i0, force + 2 * i1, 0.0);
+        const double* __restrict nearForce = out.force.data();
+        const std::int32_t* __restrict nearPair = out.nearPair.data();
+        const std::int32_t* __restrict first = list.pairFirst();
+        for (std::size_t c = near; c-- > 0;) {
+          const Vec2 f = load2(nearForce + 2 * c);
+          const auto p = static_cast<std::size_t>(nearPair[c]);
+          const auto i = static_cast<std::size_t>(first[p]);
+          const auto j = static_cast<std::size_t>(second[p]);
+          store2(force + 2 * i, load2(force + 2 * i) + f);
+          if (j < end) {
+            store2(force + 2 * j, load2(force + 2 * j) - f);
+          } else {
+            halo.push_back({second[p], f[0], f[1], PairTerms{}});
+          }
+        }
 #else
         static_assert(!kPacked, "the packed kernel needs AVX-512");
 #endif
       } else {
         minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
-      }
-      const double* __restrict chunkForce = out.force.data();
-      const std::size_t* __restrict start = list.pairStarts();
-      for (std::size_t i = i1; i-- > i0;) {
-        Vec2 a = {0.0, 0.0};
-        PairTerms own;
-        for (std::size_t p = start[i + 1]; p-- > start[i];) {
-          const std::size_t q = p - p0;
-          const Vec2 f = load2(chunkForce + 2 * q);
-          a += f;
-          const auto j = static_cast<std::size_t>(second[p]);
-          PairTerms terms;
-          if constexpr (kSample) {
-            terms = out.terms(q);
-            own.addHalf(terms);
+        const double* __restrict chunkForce = out.force.data();
+        for (std::size_t i = i1; i-- > i0;) {
+          Vec2 a = {0.0, 0.0};
+          PairTerms own;
+          for (std::size_t p = start[i + 1]; p-- > start[i];) {
+            const std::size_t q = p - p0;
+            const Vec2 f = load2(chunkForce + 2 * q);
+            a += f;
+            const auto j = static_cast<std::size_t>(second[p]);
+            PairTerms terms;
+            if constexpr (kSample) {
+              terms = out.terms(q);
+              own.addHalf(terms);
+            }
+            if (j < end) {
+              store2(force + 2 * j, load2(force + 2 * j) - f);
+              if constexpr (kSample) sums->addHalf(j, terms);
+            } else {
+              halo.push_back({second[p], f[0], f[1], terms});
+            }
           }
-          if (j < end) {
-            store2(force + 2 * j, load2(force + 2 * j) - f);
-            if constexpr (kSample) sums->addHalf(j, terms);
-          } else {
-            halo.push_back({second[p], f[0], f[1], terms});
-          }
+          // nothing has been added to i yet: its partners of lower index come later
+          store2(force + 2 * i, a);
+          if constexpr (kSample) sums->set(i, own);
         }
-        // nothing has been added to i yet: its partners of lower index come later
-        store2(force + 2 * i, a);
-        if constexpr (kSample) sums->set(i, own);
       }
       i1 = i0;
     }
@@ -329,7 +366,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     const auto i = static_cast<std::size_t>(list.pairFirst()[p]);
     const auto j = static_cast<std::size_t>(list.pairSecond()[p]);
     const auto mi = box.minimumImage(s.x[i] - s.x[j], s.y[i] - s.y[j]);
-    const double x = std::sqrt(mi.dx * mi.dx + mi.dy * mi.dy) / (0.5 * (s.diameter[i] + s.diameter[j]));
+    const double x =
+        std::sqrt(mi.dx * mi.dx + mi.dy * mi.dy) / (0.5 * (s.diameter[i] + s.diameter[j]));
     if (x < kBlowUpOverlap) {
       const long long id = std::min(s.id[i], s.id[j]);
       result.brokenId = result.brokenId < 0 ? id : std::min(result.brokenId, id);
