@@ -34,7 +34,7 @@ ParticleState relaxedState(const SystemParams& system, const IntegratorParams& i
   Simulation sim(relax, relaxIntegrator, 0.0, randomState(system));
   sim.setOverlapCheck(false);
   sim.computeForces(false);
-  for (long long k = 0; k < system.relaxSteps; ++k) sim.step(false);
+  sim.advance(system.relaxSteps);
   ParticleState s = sim.state();
   std::fill(s.vx.begin(), s.vx.end(), 0.0);
   std::fill(s.vy.begin(), s.vy.end(), 0.0);

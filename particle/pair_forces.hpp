@@ -112,10 +112,13 @@ struct HaloPair {
 struct PairBuffer {
   std::vector<PairChunk> chunk;             // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
-  std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1, while summing
-  std::vector<double> recordStore;          // packed kernel: (x, y, vx, vy) per particle
-  double* records(std::size_t n) {          // 32-byte aligned
+  std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1
+  std::vector<double> recordStore;          // (x, y, vx, vy) per particle, 32-byte aligned
+  double* records(std::size_t n) {
     recordStore.resize(4 * n + 4);
+    return const_cast<double*>(static_cast<const PairBuffer*>(this)->records());
+  }
+  const double* records() const {  // as last sized
     const auto address = reinterpret_cast<std::uintptr_t>(recordStore.data());
     return recordStore.data() + ((32 - address % 32) % 32) / sizeof(double);
   }
@@ -205,9 +208,15 @@ struct PairForceResult {
   bool nonFinite = false;   // a velocity became NaN or infinite in the closing half kick
 };
 
-// Forces (and, with kSample, the pair sums) for the current positions; with halfKick > 0 also
-// the closing half kick v += halfKick f of velocity Verlet, fused to save a pass.
-// recordsCurrent: buffer.records() already holds the current (x, y, vx, vy) (packed kernel).
+// Where computePairForces leaves the forces: in the state (s.fx, s.fy, with the closing half
+// kick applied to s.vx, s.vy when halfKick > 0), or only in buffer.force (packed kernel: the
+// integrator reads them from there and applies the kick itself; the state is left untouched).
+enum class ForceOutput { State, Buffer };
+
+// Forces (and, with kSample, the pair sums) for the current positions; with halfKick > 0 and
+// ForceOutput::State also the closing half kick v += halfKick f of velocity Verlet, fused to
+// save a pass. recordsCurrent: buffer.records() already holds the current (x, y, vx, vy)
+// (packed kernel; required with ForceOutput::Buffer, which does not read the state's arrays).
 //
 // The order of the sums is that of one thread walking the half list backwards: particle k adds
 // the pairs it is first of (partners in decreasing index), then those it is second of (partners
@@ -224,7 +233,8 @@ template <class Potential, bool kSample, class Kernel = GenericKernel>
 PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
-                                  double halfKick = 0.0, bool recordsCurrent = false) {
+                                  double halfKick = 0.0, bool recordsCurrent = false,
+                                  ForceOutput output = ForceOutput::State) {
   constexpr double kBlowUpOverlap = 0.1;        // r / d_ij below which the run is declared broken
   constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
@@ -337,7 +347,9 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     }
     double* __restrict fx = s.fx.data();
     double* __restrict fy = s.fy.data();
-    if (halfKick > 0.0) {
+    if (output == ForceOutput::Buffer) {
+      // the integrator reads buffer.force
+    } else if (halfKick > 0.0) {
       double* __restrict vx = s.vx.data();
       double* __restrict vy = s.vy.data();
       // 0 * v is NaN for an infinite or NaN v: one sum flags them all and the loop vectorizes
@@ -361,11 +373,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   PairForceResult result;
   result.nonFinite = nonFinite;
   if (minX >= kBlowUpOverlap) return result;
-  // rare: name the lowest id among the particles of the offending pairs
+  // rare: name the lowest id among the particles of the offending pairs (the positions are in
+  // the records when the state was not read)
+  const bool fromRecords = kPacked;
+  auto px = [&](std::size_t i) { return fromRecords ? records[4 * i] : s.x[i]; };
+  auto py = [&](std::size_t i) { return fromRecords ? records[4 * i + 1] : s.y[i]; };
   for (std::size_t p = 0; p < pairs; ++p) {
     const auto i = static_cast<std::size_t>(list.pairFirst()[p]);
     const auto j = static_cast<std::size_t>(list.pairSecond()[p]);
-    const auto mi = box.minimumImage(s.x[i] - s.x[j], s.y[i] - s.y[j]);
+    const auto mi = box.minimumImage(px(i) - px(j), py(i) - py(j));
     const double x =
         std::sqrt(mi.dx * mi.dx + mi.dy * mi.dy) / (0.5 * (s.diameter[i] + s.diameter[j]));
     if (x < kBlowUpOverlap) {

@@ -1,5 +1,6 @@
 #include "particle/shear_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -188,9 +189,22 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
     Progress progress(fmt::format("rate {:.3g}", st.rate), total, options.progress);
     try {
       while (sim.stepCount() - stageStart < total) {
-        const long long local = sim.stepCount() - stageStart + 1;  // after this step
+        // up to the next step where something happens (a sample, the stage end, a checkpoint or
+        // stop boundary): the ones before it on the engine's fast path
+        const long long done = sim.stepCount() - stageStart;
+        long long chunk = std::min(every - done % every, total - done);
+        if (options.checkpointEverySteps > 0) {
+          chunk = std::min(chunk, options.checkpointEverySteps -
+                                      sim.stepCount() % options.checkpointEverySteps);
+        }
+        if (options.stopAfterSteps > 0) {
+          chunk = std::min(chunk, options.stopAfterSteps - (sim.stepCount() - stepsAtStart));
+        }
+        chunk = std::max(chunk, 1LL);
+        const long long local = done + chunk;  // after this chunk
         const bool measuring = local > transient;
         const bool sample = local % every == 0;
+        sim.advance(chunk - 1);
         sim.step(sample);
         if (sample) {
           const Thermo t = sim.thermo();

@@ -14,7 +14,6 @@ namespace {
 // the memory order, so the sorts happen at fixed steps: a restarted run sorts where the
 // uninterrupted one did.
 constexpr long long kReorderSteps = 1000;
-constexpr std::size_t kDriftBlock = 512;  // particles per block of the drift loop
 
 // Sum of per-particle values in id order: the result does not depend on memory order.
 double sumById(const std::vector<double>& values, const ParticleState& s,
@@ -25,6 +24,74 @@ double sumById(const std::vector<double>& values, const ParticleState& s,
   double total = 0.0;
   for (double v : scratch) total += v;
   return total;
+}
+
+struct DriftArrays {
+  double* records;  // (x, y, vx, vy) per particle
+  const double* force;  // (fx, fy) per particle
+  double *unwrapX, *unwrapY;
+  const double *refX, *refY;  // the list's reference positions
+  double* cellShift;
+};
+struct DriftParams {
+  double dt, half, length, offset, jump, invLength, jumpDt;
+};
+
+// First half kick, drift and Lees-Edwards remap of particles [begin, end); with kPendingKick
+// the deferred closing kick of the last step first (the same operations as applying it then).
+// Accumulates the blow-up flag and the largest squared displacement since the list build.
+template <bool kPendingKick>
+void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, std::size_t end,
+                int& escapedOut, double& maxD2Out) {
+  double* __restrict records = a.records;
+  const double* __restrict force = a.force;
+  double* __restrict ux = a.unwrapX;
+  double* __restrict uy = a.unwrapY;
+  const double* __restrict refX = a.refX;
+  const double* __restrict refY = a.refY;
+  double* __restrict cellShift = a.cellShift;
+  const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
+  const double invLength = p.invLength, jumpDt = p.jumpDt;
+  int escaped = 0;
+  double maxD2 = 0.0;
+#pragma omp simd reduction(| : escaped) reduction(max : maxD2)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double fx = force[2 * i], fy = force[2 * i + 1];
+    double vx = records[4 * i + 2], vy = records[4 * i + 3];
+    if constexpr (kPendingKick) {
+      vx += half * fx;
+      vy += half * fy;
+    }
+    const double vxHalf = vx + half * fx;
+    const double vyHalf = vy + half * fy;
+    double x = records[4 * i] + dt * vxHalf;
+    double y = records[4 * i + 1] + dt * vyHalf;
+    const double x0 = x;
+    // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
+    // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
+    // net crossings of y so far: in the sheared plane the particle streams faster than its
+    // image in the cell by that many velocity jumps
+    const double images = std::nearbyint(uy[i] * invLength);
+    const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
+    y -= crossed * length;
+    x -= crossed * offset;
+    uy[i] += crossed * length;
+    // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
+    x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
+    x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
+    // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
+    escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
+    cellShift[i] += x0 - x;
+    ux[i] += (x0 - x) + images * jumpDt;
+    records[4 * i] = x;
+    records[4 * i + 1] = y;
+    records[4 * i + 2] = vxHalf - crossed * jump;
+    records[4 * i + 3] = vyHalf;
+    const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
+    maxD2 = std::max(maxD2, dx * dx + dy * dy);
+  }
+  escapedOut |= escaped;
+  maxD2Out = std::max(maxD2Out, maxD2);
 }
 }  // namespace
 
@@ -48,41 +115,101 @@ Simulation::Simulation(const SystemParams& system, const IntegratorParams& integ
 }
 
 void Simulation::setAffineVelocities() {
-  const std::size_t n = state_.size();
+  ParticleState& s = mutableState();  // (the state is current between public calls)
+  const std::size_t n = s.size();
   const double half = 0.5 * box_.length();
   double mean = 0.0;
-  for (std::size_t i = 0; i < n; ++i) mean += rate_ * (state_.y[i] - half);
+  for (std::size_t i = 0; i < n; ++i) mean += rate_ * (s.y[i] - half);
   mean /= static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
-    state_.vx[i] = rate_ * (state_.y[i] - half) - mean;
-    state_.vy[i] = 0.0;
+    s.vx[i] = rate_ * (s.y[i] - half) - mean;
+    s.vy[i] = 0.0;
   }
 }
 
-void Simulation::computeForces(bool sample) {
-  computeForces(sample, list_.needsRebuild(state_, box_), 0.0, false);
+void Simulation::syncState() {
+  if (stateCurrent_) return;
+  auto& s = state_;
+  const std::size_t n = s.size();
+  const double* __restrict records = pairBuffer_.records();
+  const double* __restrict force = pairBuffer_.force.data();
+  const double halfKick = kickPending_ ? 0.5 * integrator_.dt : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x[i] = records[4 * i];
+    s.y[i] = records[4 * i + 1];
+    s.vx[i] = records[4 * i + 2];
+    s.vy[i] = records[4 * i + 3];
+    s.fx[i] = force[2 * i];
+    s.fy[i] = force[2 * i + 1];
+    if (kickPending_) {  // the closing kick the next drift would apply first
+      s.vx[i] += halfKick * s.fx[i];
+      s.vy[i] += halfKick * s.fy[i];
+    }
+  }
+  stateCurrent_ = true;
 }
 
-void Simulation::computeForces(bool sample, bool rebuild, double halfKick, bool recordsCurrent) {
+void Simulation::packRecords() {
+  syncState();
+  const auto& s = state_;
+  const std::size_t n = s.size();
+  double* __restrict records = pairBuffer_.records(n);
+  pairBuffer_.force.resize(2 * n);
+  double* __restrict force = pairBuffer_.force.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    records[4 * i] = s.x[i];
+    records[4 * i + 1] = s.y[i];
+    records[4 * i + 2] = s.vx[i];
+    records[4 * i + 3] = s.vy[i];
+    force[2 * i] = s.fx[i];
+    force[2 * i + 1] = s.fy[i];
+  }
+  recordsCurrent_ = true;
+  kickPending_ = false;
+}
+
+void Simulation::computeForces(bool sample) {
+  // from the state as it is (velocities at the step, no kick): the records are re-read
+  recordsCurrent_ = false;
+  computeForces(sample, list_.needsRebuild(state_, box_), 0.0);
+  syncState();
+}
+
+void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
   const bool reorder = step_ % kReorderSteps == 0;
-  if (rebuild || reorder) list_.build(state_, box_, reorder);
-  recordsCurrent = recordsCurrent && !reorder;  // a reorder permutes the state, not the records
+  if (rebuild || reorder) {
+    syncState();  // the list reads the state's positions
+    list_.build(state_, box_, reorder);
+    if (reorder) recordsCurrent_ = false;  // a reorder permutes the state, not the records
+  }
+  // sampled steps (and builds without the packed kernel): the generic kernel on the state
+  const bool packed = FastestKernel::kPacked && !sample;
+  if (packed && !recordsCurrent_) packRecords();
+  if (!packed) syncState();
   if (sample) sums_.resize(state_.size());
   const ForceParams fp{system_.damping, rate_};
   PairForceResult result;
   auto& b = pairBuffer_;
+  const ForceOutput output = packed ? ForceOutput::Buffer : ForceOutput::State;
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};
     result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b,
                                                               &sums_, halfKick)
                     : computePairForces<SoftAttraction, false, FastestKernel>(
-                          pot, fp, state_, box_, list_, b, nullptr, halfKick, recordsCurrent);
+                          pot, fp, state_, box_, list_, b, nullptr, halfKick, packed, output);
   } else {
     const HarmonicRepulsion pot{};
     result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b,
                                                                  &sums_, halfKick)
                     : computePairForces<HarmonicRepulsion, false, FastestKernel>(
-                          pot, fp, state_, box_, list_, b, nullptr, halfKick, recordsCurrent);
+                          pot, fp, state_, box_, list_, b, nullptr, halfKick, packed, output);
+  }
+  if (packed) {
+    stateCurrent_ = false;
+    kickPending_ = halfKick > 0.0;
+  } else {
+    recordsCurrent_ = false;
+    kickPending_ = false;
   }
   if (result.brokenId >= 0 && overlapCheck_) {
     throw BlowUp(step_, result.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
@@ -91,6 +218,7 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick, bool 
 }
 
 double Simulation::driftAndRemap() {
+  if (!recordsCurrent_) packRecords();
   const std::size_t n = state_.size();
   const double dt = integrator_.dt, half = 0.5 * dt;
   box_.setStrain(box_.strain() + rate_ * dt);
@@ -98,14 +226,10 @@ double Simulation::driftAndRemap() {
   const double offset = box_.wrappedOffset();
   const double jump = rate_ * length;
   auto& s = state_;
-  double* __restrict px = s.x.data();
-  double* __restrict py = s.y.data();
-  double* __restrict pvx = s.vx.data();
-  double* __restrict pvy = s.vy.data();
+  double* __restrict records = pairBuffer_.records(n);
+  const double* __restrict force = pairBuffer_.force.data();
   double* __restrict ux = s.unwrapX.data();
   double* __restrict uy = s.unwrapY.data();
-  const double* __restrict pfx = s.fx.data();
-  const double* __restrict pfy = s.fy.data();
   // displacement since the last list build, for the rebuild rule (no reference yet: rebuild)
   const bool measure = list_.referenceX() != nullptr && list_.referenceSize() == n;
   std::vector<double> noReference(measure ? 0 : 2 * n, 0.0);  // before the first build only
@@ -113,61 +237,27 @@ double Simulation::driftAndRemap() {
   const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
   double* __restrict cellShift = measure ? list_.cellShiftX() : noReference.data() + n;
   const double invLength = 1.0 / length, jumpDt = jump * dt;
-  double* __restrict records = FastestKernel::kPacked ? pairBuffer_.records(n) : nullptr;
   double maxD2 = 0.0;
   int escaped = 0;
+  const DriftArrays arrays{records, force, ux, uy, refX, refY, cellShift};
+  const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt};
+  const bool pendingKick = kickPending_;
 #pragma omp parallel num_threads(engineThreads(n)) reduction(| : escaped) reduction(max : maxD2)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t threadBegin = n * t / nt, threadEnd = n * (t + 1) / nt;
-    // in blocks, so that the packed kernel's records are written from L1 right after the drift
-    for (std::size_t begin = threadBegin; begin < threadEnd; begin += kDriftBlock) {
-      const std::size_t end = std::min(threadEnd, begin + kDriftBlock);
-      // Branch-free (the loop vectorizes); a shift by 0 leaves a value unchanged, so this is
-      // exactly the branching form of the remap.
-#pragma omp simd reduction(| : escaped) reduction(max : maxD2)
-      for (std::size_t i = begin; i < end; ++i) {
-        const double vxHalf = pvx[i] + half * pfx[i];
-        const double vy = pvy[i] + half * pfy[i];
-        double x = px[i] + dt * vxHalf;
-        double y = py[i] + dt * vy;
-        const double x0 = x;
-        // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
-        // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
-        // net crossings of y so far: in the sheared plane the particle streams faster than its
-        // image in the cell by that many velocity jumps
-        const double images = std::nearbyint(uy[i] * invLength);
-        const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
-        y -= crossed * length;
-        x -= crossed * offset;
-        uy[i] += crossed * length;
-        // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
-        x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
-        x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
-        // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
-        escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-        cellShift[i] += x0 - x;
-        ux[i] += (x0 - x) + images * jumpDt;
-        px[i] = x;
-        py[i] = y;
-        pvx[i] = vxHalf - crossed * jump;
-        pvy[i] = vy;
-        const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
-        maxD2 = std::max(maxD2, dx * dx + dy * dy);
-      }
-      if constexpr (FastestKernel::kPacked) {
-        for (std::size_t i = begin; i < end; ++i) {
-          records[4 * i] = px[i];
-          records[4 * i + 1] = py[i];
-          records[4 * i + 2] = pvx[i];
-          records[4 * i + 3] = pvy[i];
-        }
-      }
+    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    if (pendingKick) {
+      driftRange<true>(arrays, params, begin, end, escaped, maxD2);
+    } else {
+      driftRange<false>(arrays, params, begin, end, escaped, maxD2);
     }
   }
+  kickPending_ = false;
+  stateCurrent_ = false;
   if (!measure) maxD2 = std::numeric_limits<double>::infinity();
   if (escaped) {
+    syncState();
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
           std::max(std::abs(s.vx[i]), std::abs(s.vy[i])) * dt >= 0.5 * length) {
@@ -180,7 +270,8 @@ double Simulation::driftAndRemap() {
   return maxD2;
 }
 
-void Simulation::checkFinite() const {
+void Simulation::checkFinite() {
+  syncState();
   const std::size_t n = state_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(state_.vx[i]) || !std::isfinite(state_.vy[i]) ||
@@ -190,11 +281,22 @@ void Simulation::checkFinite() const {
   }
 }
 
-void Simulation::step(bool sample) {
+void Simulation::stepFast(bool sample) {
   const double maxDisplacement2 = driftAndRemap();
   ++step_;
-  // forces, then the closing half kick in the same pass (stops at a non-finite velocity)
-  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt, true);
+  // forces, then the closing half kick (in the same pass on sampled steps; deferred to the next
+  // drift otherwise)
+  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt);
+}
+
+void Simulation::step(bool sample) {
+  stepFast(sample);
+  syncState();
+}
+
+void Simulation::advance(long long steps) {
+  for (long long k = 0; k < steps; ++k) stepFast(false);
+  syncState();
 }
 
 Thermo Simulation::thermo() const {

@@ -44,6 +44,9 @@ class Simulation {
 
   // Advances one step; with `sample`, the force evaluation also fills the pair sums.
   void step(bool sample = false);
+  // `steps` unsampled steps, with the same bits as that many step(false) calls but without
+  // bringing the state up to date between them (the fast path of long runs).
+  void advance(long long steps);
   // Recomputes forces for the current positions (e.g. at the start of a run).
   void computeForces(bool sample);
   Thermo thermo() const;  // from the last sampled force evaluation and the current velocities
@@ -53,7 +56,10 @@ class Simulation {
   double time() const { return static_cast<double>(step_) * integrator_.dt; }
   long long stepCount() const { return step_; }
   const ParticleState& state() const { return state_; }
-  ParticleState& mutableState() { return state_; }
+  ParticleState& mutableState() {  // the next step re-reads the state
+    recordsCurrent_ = false;
+    return state_;
+  }
   const LeesEdwardsBox& box() const { return box_; }
   const PairSums& pairSums() const { return sums_; }
   const NeighborList& neighborList() const { return list_; }
@@ -67,20 +73,30 @@ class Simulation {
  private:
   // First half kick, drift, remap; returns the largest squared displacement since the list build.
   double driftAndRemap();
-  // recordsCurrent: the drift has just written the packed kernel's records
-  void computeForces(bool sample, bool rebuild, double halfKick, bool recordsCurrent);
-  void checkFinite() const;
+  void computeForces(bool sample, bool rebuild, double halfKick);
+  void checkFinite();
+  // One step, leaving the state's arrays stale on the fast path (see syncState).
+  void stepFast(bool sample);
+  // Inside advance() the hot loop keeps positions and velocities in the packed records and the
+  // forces in the pair buffer, and defers the closing half kick of an unsampled step to the
+  // next drift (the same two roundings, (v + h f) + h f, without the store in between). The
+  // state's x, y, vx, vy, fx, fy are brought up to date before any public call returns.
+  void syncState();
+  void packRecords();  // state -> records and force buffer
 
   SystemParams system_;
   IntegratorParams integrator_;
   double rate_;
-  ParticleState state_;
+  ParticleState state_;  // x, y, vx, vy, fx, fy stale inside advance() (stateCurrent_)
   LeesEdwardsBox box_;
   NeighborList list_;
   PairSums sums_;
   PairBuffer pairBuffer_;
   long long step_;
   bool overlapCheck_ = true;
+  bool stateCurrent_ = true;      // state_ holds the present x, y, vx, vy, fx, fy
+  bool recordsCurrent_ = false;  // the records hold the present x, y (and v, see kickPending_)
+  bool kickPending_ = false;     // records' v lack the closing half kick with buffer's force
 };
 
 }  // namespace rheoband::particle

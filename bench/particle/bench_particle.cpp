@@ -90,10 +90,10 @@ int main(int argc, char** argv) {
       Simulation sim(p, ip, 1e-4, start);
       sim.setAffineVelocities();
       sim.computeForces(false);
-      for (long long k = 0; k < warmupSteps; ++k) sim.step(false);
+      sim.advance(warmupSteps);
       const long long buildsBefore = sim.neighborList().builds();
       const auto t0 = std::chrono::steady_clock::now();
-      for (long long k = 0; k < steps; ++k) sim.step(false);
+      sim.advance(steps);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double engineBytes =
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());

@@ -6,7 +6,9 @@
 
 #include <omp.h>
 
+#include "particle/initial_state.hpp"
 #include "particle/shear_run.hpp"
+#include "particle/simulation.hpp"
 #include "particle/threads.hpp"
 
 using namespace rheoband::particle;
@@ -107,4 +109,41 @@ TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
   other.scene = "another scene";
   EXPECT_THROW(runShear(system(), ip, other), std::invalid_argument);
   std::filesystem::remove_all(dir);
+}
+
+// advance() keeps the state stale between its steps and defers each closing half kick to the
+// next drift. Sampled steps take none of that path: the generic kernel on the state, the kick
+// applied at once. A run of sampled steps only and one of advance() chunks (ended by single
+// steps of either kind) agree bit for bit. Fails if the deferred kick, the records or the force
+// buffer drift from the state's arrays.
+TEST(Reproducibility, AdvanceGivesTheBitsOfSingleSteps) {
+  const SystemParams p = system();
+  IntegratorParams ip;
+  ParticleState start = relaxedState(p, ip);
+  Simulation bySteps(p, ip, 0.01, start), byAdvance(p, ip, 0.01, start);
+  for (Simulation* sim : {&bySteps, &byAdvance}) {
+    sim->setAffineVelocities();
+    sim->computeForces(false);
+  }
+  const long long chunks[] = {1, 7, 300, 2, 1100};  // across a list build and a reorder (1000)
+  for (const long long chunk : chunks) {
+    for (long long k = 0; k < chunk; ++k) bySteps.step(true);
+    byAdvance.advance(chunk - 1);
+    byAdvance.step(chunk % 2 == 0);
+  }
+  for (long long k = 0; k < 50; ++k) bySteps.step(true);
+  byAdvance.advance(50);  // its state as brought up to date at the end
+  ASSERT_GT(bySteps.neighborList().builds(), 2);
+  const ParticleState& a = bySteps.state();
+  const ParticleState& b = byAdvance.state();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.id[i], b.id[i]) << i;
+    ASSERT_EQ(a.x[i], b.x[i]) << i;
+    ASSERT_EQ(a.y[i], b.y[i]) << i;
+    ASSERT_EQ(a.vx[i], b.vx[i]) << i;
+    ASSERT_EQ(a.vy[i], b.vy[i]) << i;
+    ASSERT_EQ(a.fx[i], b.fx[i]) << i;
+    ASSERT_EQ(a.fy[i], b.fy[i]) << i;
+    ASSERT_EQ(a.unwrapX[i], b.unwrapX[i]) << i;
+  }
 }
