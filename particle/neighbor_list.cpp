@@ -1,7 +1,10 @@
 #include "particle/neighbor_list.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "particle/box_simd.hpp"
 
 namespace rheoband::particle {
 
@@ -75,6 +78,16 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   cellParticles_.resize(n);
   std::vector<std::int32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+  // the candidates' positions and diameters in cell order: the pair search reads them contiguously
+  cellX_.resize(n);
+  cellY_.resize(n);
+  cellD_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto j = static_cast<std::size_t>(cellParticles_[k]);
+    cellX_[k] = s.x[j];
+    cellY_[k] = s.y[j];
+    cellD_[k] = s.diameter[j];
+  }
 }
 
 void NeighborList::reorderByCell(ParticleState& s) {
@@ -113,64 +126,120 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   ++builds_;
 }
 
+namespace {
+// A contiguous range of candidates [begin, end) of the cell order, and the x slack of its test.
+struct CandidateRange {
+  int begin, end;
+  double slack;
+};
+}  // namespace
+
 void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box) {
   const std::size_t n = s.size();
   counts_.resize(n);
   const double* __restrict px = s.x.data();
   const double* __restrict py = s.y.data();
   const double* __restrict pd = s.diameter.data();
+  const double* __restrict candX = cellX_.data();
+  const double* __restrict candY = cellY_.data();
+  const double* __restrict candD = cellD_.data();
+  const std::int32_t* __restrict candIndex = cellParticles_.data();
   bool overflow = true;
   while (overflow) {
     overflow = false;
     scratch_.resize(n * stride_);
-#pragma omp parallel for schedule(static) reduction(|| : overflow) num_threads(engineThreads(n))
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = px[i], yi = py[i], di = pd[i];
-      const int cell = cellOf_[i];
-      const int cx = cell % cellsX_, cy = cell / cellsX_;
-      std::int32_t* out = &scratch_[i * stride_];
-      std::size_t found = 0;
-      const int reach = (cellsX_ == 1) ? 0 : 1;
-      const bool edgeI = isEdgeRow(cy);
-      const int reachX = edgeI ? edgeReachX_ : reach;
-      // Candidates of a cell row [cx - reachX, cx + reachX] are contiguous in cellParticles_
-      // unless the columns wrap around x. The test is branch-free (a kept candidate advances
-      // the count): which candidates pass is unpredictable, and mispredictions dominated.
-      auto scan = [&](int from, int to, double slack) {
-        for (int k = from; k < to; ++k) {
-          const std::int32_t j = cellParticles_[k];
-          const auto mi = box.minimumImage(xi - px[j], yi - py[j]);
-          const double rl = 0.5 * (di + pd[j]) * cutoffFactor_ + skin_;
-          const double dx = std::max(0.0, std::abs(mi.dx) - slack);
-          const bool keep = (static_cast<std::size_t>(j) > i) & (dx * dx + mi.dy * mi.dy < rl * rl);
-          out[std::min(found, stride_ - 1)] = j;  // an overflow is detected below and retried
-          found += keep ? 1 : 0;
+#pragma omp parallel reduction(|| : overflow) num_threads(engineThreads(n))
+    {
+      std::vector<std::int32_t> kept;  // this particle's partners, before the copy to scratch_
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        const double xi = px[i], yi = py[i], di = pd[i];
+        const int cell = cellOf_[i];
+        const int cx = cell % cellsX_, cy = cell / cellsX_;
+        const int reach = (cellsX_ == 1) ? 0 : 1;
+        const bool edgeI = isEdgeRow(cy);
+        const int reachX = edgeI ? edgeReachX_ : reach;
+        // Candidates of a cell row [cx - reachX, cx + reachX] are contiguous in the cell order
+        // unless the columns wrap around x.
+        std::array<CandidateRange, 6> ranges{};
+        std::size_t rangeCount = 0, candidates = 0;
+        auto add = [&](int from, int to, double slack) {
+          ranges[rangeCount++] = {from, to, slack};
+          candidates += static_cast<std::size_t>(to - from);
+        };
+        for (int oy = -reach; oy <= reach; ++oy) {
+          // Across the y boundary the sheared frame is periodic with no extra shift.
+          const int ny = (cy + oy + cellsY_) % cellsY_;
+          // pairs within the edge rows: the image offset may move by offsetSlack_ in x
+          const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
+          const int row = ny * cellsX_, lo = cx - reachX, hi = cx + reachX;
+          if (lo >= 0 && hi < cellsX_) {
+            add(cellStart_[row + lo], cellStart_[row + hi + 1], slack);
+          } else {  // wraps: the columns from lo (mod cellsX) to the end, then from 0 to hi
+            const int a = (lo + cellsX_) % cellsX_, b = (hi + cellsX_) % cellsX_;
+            add(cellStart_[row + a], cellStart_[row + cellsX_], slack);
+            add(cellStart_[row], cellStart_[row + b + 1], slack);
+          }
         }
-      };
-      for (int oy = -reach; oy <= reach; ++oy) {
-        // Across the y boundary the sheared frame is periodic with no extra shift.
-        const int ny = (cy + oy + cellsY_) % cellsY_;
-        // pairs within the edge rows: the image offset may move by offsetSlack_ in x
-        const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
-        const int row = ny * cellsX_, lo = cx - reachX, hi = cx + reachX;
-        if (lo >= 0 && hi < cellsX_) {
-          scan(cellStart_[row + lo], cellStart_[row + hi + 1], slack);
-        } else {  // wraps: the columns from lo (mod cellsX) to the end, then from 0 to hi
-          const int a = (lo + cellsX_) % cellsX_, b = (hi + cellsX_) % cellsX_;
-          scan(cellStart_[row + a], cellStart_[row + cellsX_], slack);
-          scan(cellStart_[row], cellStart_[row + b + 1], slack);
+        if (kept.size() < candidates + 8) kept.resize(candidates + 8);
+        std::int32_t* __restrict out = kept.data();
+        std::size_t found = 0;
+        // The test is branch-free (a kept candidate advances the count): which candidates pass
+        // is unpredictable, and mispredictions dominated the scalar loop.
+#if defined(__AVX512F__)
+        const MinimumImageSimd image(box);
+        const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vdi = _mm512_set1_pd(di);
+        const __m512d vcut = _mm512_set1_pd(cutoffFactor_), vskin = _mm512_set1_pd(skin_);
+        const __m512d halfOne = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+        const __m256i self = _mm256_set1_epi32(static_cast<std::int32_t>(i));
+        for (std::size_t r = 0; r < rangeCount; ++r) {
+          const __m512d vslack = _mm512_set1_pd(ranges[r].slack);
+          for (int k = ranges[r].begin; k < ranges[r].end; k += 8) {
+            const auto lanes = static_cast<unsigned>(std::min(8, ranges[r].end - k));
+            const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
+            const __m256i j = _mm256_maskz_loadu_epi32(active, candIndex + k);
+            __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, candX + k));
+            __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, candY + k));
+            image.apply(dx, dy);
+            const __m512d rl = _mm512_add_pd(
+                _mm512_mul_pd(_mm512_mul_pd(halfOne, _mm512_add_pd(vdi, _mm512_maskz_loadu_pd(active, candD + k))),
+                              vcut),
+                vskin);
+            const __m512d ax = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_abs_pd(dx), vslack));
+            const __mmask8 near = _mm512_cmp_pd_mask(
+                _mm512_add_pd(_mm512_mul_pd(ax, ax), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(rl, rl),
+                _CMP_LT_OQ);
+            const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
+                                _mm256_maskz_compress_epi32(keep, j));
+            found += static_cast<std::size_t>(__builtin_popcount(keep));
+          }
         }
-      }
-      // the last slot takes every rejected candidate: a full list cannot be told from an overflow
-      if (found >= stride_) overflow = true;
-      const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
-      counts_[i] = count;
-      // insertion sort by index (a handful of entries)
-      for (std::int32_t a = 1; a < count; ++a) {
-        const std::int32_t v = out[a];
-        std::int32_t b = a - 1;
-        for (; b >= 0 && out[b] > v; --b) out[b + 1] = out[b];
-        out[b + 1] = v;
+#else
+        for (std::size_t r = 0; r < rangeCount; ++r) {
+          for (int k = ranges[r].begin; k < ranges[r].end; ++k) {
+            const std::int32_t j = candIndex[k];
+            const auto mi = box.minimumImage(xi - candX[k], yi - candY[k]);
+            const double rl = 0.5 * (di + candD[k]) * cutoffFactor_ + skin_;
+            const double dx = std::max(0.0, std::abs(mi.dx) - ranges[r].slack);
+            const bool keep = (static_cast<std::size_t>(j) > i) & (dx * dx + mi.dy * mi.dy < rl * rl);
+            out[found] = j;
+            found += keep ? 1 : 0;
+          }
+        }
+#endif
+        if (found >= stride_) overflow = true;  // retried with a larger stride
+        const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
+        counts_[i] = count;
+        std::int32_t* row = &scratch_[i * stride_];
+        std::copy(out, out + count, row);
+        // insertion sort by index (a handful of entries)
+        for (std::int32_t a = 1; a < count; ++a) {
+          const std::int32_t v = row[a];
+          std::int32_t b = a - 1;
+          for (; b >= 0 && row[b] > v; --b) row[b + 1] = row[b];
+          row[b + 1] = v;
+        }
       }
     }
     if (overflow) stride_ *= 2;
@@ -200,7 +269,8 @@ std::size_t NeighborList::memoryBytes() const {
          (scratch_.capacity() + counts_.capacity() + pairFirst_.capacity() +
           pairSecond_.capacity() + cellOf_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
-         (refX_.capacity() + refY_.capacity() + shiftX_.capacity() + pairDiameter_.capacity()) *
+         (refX_.capacity() + refY_.capacity() + shiftX_.capacity() + pairDiameter_.capacity() +
+          cellX_.capacity() + cellY_.capacity() + cellD_.capacity()) *
              sizeof(double);
 }
 

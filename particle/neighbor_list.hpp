@@ -83,6 +83,7 @@ class NeighborList {
   double offsetSlack_ = 0.0;  // extra x distance kept for edge-row pairs
   bool isEdgeRow(int cy) const { return cy == 0 || cy == cellsY_ - 1; }
   std::vector<std::int32_t> cellOf_, cellStart_, cellParticles_;
+  std::vector<double> cellX_, cellY_, cellD_;  // x, y, diameter of cellParticles_[k]
 };
 
 }  // namespace rheoband::particle

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "particle/box_simd.hpp"
 #include "particle/potential.hpp"
 
 namespace rheoband::particle {
@@ -60,11 +61,7 @@ inline void loadRecords(const double* rec, const std::int32_t* idx, __m512d& x, 
 template <class Input, class Chunk>
 std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begin, std::size_t end,
                             std::size_t pairCount, Chunk& out) {
-  const __m512d one = _mm512_set1_pd(1.0);
-  const __m512d length = _mm512_set1_pd(in.box.length());
-  const __m512d half = _mm512_set1_pd(0.5 * in.box.length());
-  const __m512d minusHalf = _mm512_set1_pd(-(0.5 * in.box.length()));
-  const __m512d offset = _mm512_set1_pd(in.box.wrappedOffset());
+  const MinimumImageSimd image(in.box);
   const __m512d cut = _mm512_set1_pd(in.cutoffFactor);
   const __m512d jump = _mm512_set1_pd(in.jump);
   const __m256i lane = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
@@ -93,17 +90,8 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
     loadRecords(rec, ii, xi, yi, vxi, vyi);
     loadRecords(rec, jj, xj, yj, vxj, vyj);
     const __m512d dij = _mm512_maskz_loadu_pd(active, in.pairDiameter + p);
-    // LeesEdwardsBox::minimumImage
     __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj);
-    const __m512d shiftY =
-        _mm512_sub_pd(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, half, _CMP_GT_OQ), one),
-                      _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, minusHalf, _CMP_LT_OQ), one));
-    dy = _mm512_sub_pd(dy, _mm512_mul_pd(shiftY, length));
-    dx = _mm512_sub_pd(dx, _mm512_mul_pd(shiftY, offset));
-    const __m512d shiftX =
-        _mm512_sub_pd(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dx, half, _CMP_GT_OQ), one),
-                      _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dx, minusHalf, _CMP_LT_OQ), one));
-    dx = _mm512_sub_pd(dx, _mm512_mul_pd(shiftX, length));
+    const __m512d shiftY = image.apply(dx, dy);
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d rc = _mm512_mul_pd(cut, dij);
     const __mmask8 inside = _mm512_mask_cmp_pd_mask(active, r2, _mm512_mul_pd(rc, rc), _CMP_LT_OQ);
