@@ -258,9 +258,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-    if constexpr (kPacked) {
-      // (unless the integrator wrote them with the positions: recordsCurrent)
-      for (std::size_t i = begin; i < end && !recordsCurrent; ++i) {
+    if (kPacked && !recordsCurrent) {  // (recordsCurrent: the integrator keeps them)
+      for (std::size_t i = begin; i < end; ++i) {
         records[4 * i] = s.x[i];
         records[4 * i + 1] = s.y[i];
         records[4 * i + 2] = s.vx[i];
