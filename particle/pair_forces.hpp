@@ -246,17 +246,17 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   const int threads = engineThreads(n);
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));
-  const std::int32_t* __restrict second = list.pairSecond();
   buffer.force.resize(2 * n);
-  double* __restrict force = buffer.force.data();
+  double* forceData = buffer.force.data();
   constexpr bool kPacked = Kernel::kPacked && !kSample;
   double* records = kPacked ? buffer.records(n) : nullptr;
   double minX = 1.0;
   bool nonFinite = false;
-#pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+  // One thread runs the body directly: a parallel region of one costs microseconds per step,
+  // a tenth of a step at N = 1e3. (Its barriers then bind to the one-thread team: no-ops.)
+  auto body = [&](std::size_t t, std::size_t nt, double& minXOut, bool& nonFiniteOut) {
+    double* __restrict force = forceData;
+    const std::int32_t* __restrict second = list.pairSecond();
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     if (kPacked && !recordsCurrent) {  // (recordsCurrent: the integrator keeps them)
       for (std::size_t i = begin; i < end; ++i) {
@@ -283,7 +283,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         // walking the near pairs backwards gives every particle the one-thread order.
         out.reserveNear(p1 - p0);
         const std::size_t near = selectNearPairs(records, in, p0, p1, pairs, out);
-        minX = std::min(minX, nearPairForces(potential, fp.damping, near, out));
+        minXOut = std::min(minXOut, nearPairForces(potential, fp.damping, near, out));
         std::fill(force + 2 * i0, force + 2 * i1, 0.0);
         const double* __restrict nearForce = out.force.data();
         const std::int32_t* __restrict nearPair = out.nearPair.data();
@@ -304,7 +304,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         static_assert(!kPacked, "the packed kernel needs AVX-512");
 #endif
       } else {
-        minX = std::min(minX, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
+        minXOut = std::min(minXOut, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
         const double* __restrict chunkForce = out.force.data();
         for (std::size_t i = i1; i-- > i0;) {
           Vec2 a = {0.0, 0.0};
@@ -361,13 +361,20 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         vy[i] += halfKick * fy[i];
         poison += 0.0 * vx[i] + 0.0 * vy[i];
       }
-      nonFinite = !(poison == 0.0);
+      nonFiniteOut = nonFiniteOut || !(poison == 0.0);
     } else {
       for (std::size_t i = begin; i < end; ++i) {
         fx[i] = force[2 * i];
         fy[i] = force[2 * i + 1];
       }
     }
+  };
+  if (threads == 1) {
+    body(0, 1, minX, nonFinite);
+  } else {
+#pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
+    body(static_cast<std::size_t>(omp_get_thread_num()),
+         static_cast<std::size_t>(omp_get_num_threads()), minX, nonFinite);
   }
   PairForceResult result;
   result.nonFinite = nonFinite;

@@ -242,16 +242,21 @@ double Simulation::driftAndRemap() {
   const DriftArrays arrays{records, force, ux, uy, refX, refY, cellShift};
   const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt};
   const bool pendingKick = kickPending_;
-#pragma omp parallel num_threads(engineThreads(n)) reduction(| : escaped) reduction(max : maxD2)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+  auto body = [&](std::size_t t, std::size_t nt, int& escapedOut, double& maxD2Out) {
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     if (pendingKick) {
-      driftRange<true>(arrays, params, begin, end, escaped, maxD2);
+      driftRange<true>(arrays, params, begin, end, escapedOut, maxD2Out);
     } else {
-      driftRange<false>(arrays, params, begin, end, escaped, maxD2);
+      driftRange<false>(arrays, params, begin, end, escapedOut, maxD2Out);
     }
+  };
+  const int threads = engineThreads(n);
+  if (threads == 1) {  // no parallel region for one thread (see computePairForces)
+    body(0, 1, escaped, maxD2);
+  } else {
+#pragma omp parallel num_threads(threads) reduction(| : escaped) reduction(max : maxD2)
+    body(static_cast<std::size_t>(omp_get_thread_num()),
+         static_cast<std::size_t>(omp_get_num_threads()), escaped, maxD2);
   }
   kickPending_ = false;
   stateCurrent_ = false;
