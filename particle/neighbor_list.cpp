@@ -252,14 +252,25 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   pairSecond_.resize(pairs);
   pairDiameter_.resize(pairs);
   maxPairs_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
+  // two sizes (the model's bidisperse disks): a code 2 c_i + c_j per pair, c = 1 for the larger
+  const double small = n == 0 ? 1.0 : *std::min_element(s.diameter.begin(), s.diameter.end());
+  const double large = maxDiameter(s);
+  twoSizes_ = std::all_of(s.diameter.begin(), s.diameter.end(),
+                          [&](double d) { return d == small || d == large; });
+  codeDiameter_ = {0.5 * (small + small), 0.5 * (small + large), 0.5 * (large + small),
+                   0.5 * (large + large)};
+  pairCode_.assign(pairs + 8, 0);  // 8 spare: the kernel loads whole vectors of codes
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t* in = &scratch_[i * stride_];
     const std::size_t start = pairStart_[i];
     for (std::int32_t k = 0; k < counts_[i]; ++k) {
+      const auto j = static_cast<std::size_t>(in[k]);
       pairFirst_[start + static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
       pairSecond_[start + static_cast<std::size_t>(k)] = in[k];
-      pairDiameter_[start + static_cast<std::size_t>(k)] = 0.5 * (pd[i] + pd[in[k]]);
+      pairDiameter_[start + static_cast<std::size_t>(k)] = 0.5 * (pd[i] + pd[j]);
+      pairCode_[start + static_cast<std::size_t>(k)] =
+          static_cast<std::uint8_t>(2 * (pd[i] == large ? 1 : 0) + (pd[j] == large ? 1 : 0));
     }
   }
 }
@@ -271,7 +282,8 @@ std::size_t NeighborList::memoryBytes() const {
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
          (refX_.capacity() + refY_.capacity() + shiftX_.capacity() + pairDiameter_.capacity() +
           cellX_.capacity() + cellY_.capacity() + cellD_.capacity()) *
-             sizeof(double);
+             sizeof(double) +
+         pairCode_.capacity() * sizeof(std::uint8_t);
 }
 
 }  // namespace rheoband::particle

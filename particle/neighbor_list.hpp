@@ -14,6 +14,7 @@
 // slack, one cell width). The list is rebuilt when 2 * max displacement reaches the skin or the
 // offset has moved by the slack: in a large sheared box (offset speed rate * L) the offset no
 // longer forces a rebuild every skin / (rate L dt) steps.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +54,10 @@ class NeighborList {
   const std::size_t* pairStarts() const { return pairStart_.data(); }
   // d_ij = (d_i + d_j) / 2 of pair p (read contiguously by the force loop instead of gathered)
   const double* pairDiameter() const { return pairDiameter_.data(); }
+  // With two particle sizes, d_ij of pair p is pairCodeDiameters()[pairCode()[p]] (same bits):
+  // one byte per pair instead of eight for the packed kernel. Null otherwise.
+  const std::uint8_t* pairCode() const { return twoSizes_ ? pairCode_.data() : nullptr; }
+  const double* pairCodeDiameters() const { return codeDiameter_.data(); }
   std::int32_t maxPairsPerParticle() const { return maxPairs_; }
   long long builds() const { return builds_; }
   // x distance by which the image offset may move before a rebuild (see the rebuild rule)
@@ -72,6 +77,9 @@ class NeighborList {
   std::vector<std::int32_t> pairFirst_, pairSecond_;
   std::vector<std::size_t> pairStart_;
   std::vector<double> pairDiameter_;
+  std::vector<std::uint8_t> pairCode_;
+  std::array<double, 4> codeDiameter_{};
+  bool twoSizes_ = false;
   // reference positions (cell frame) and image offset of the last build
   std::vector<double> refX_, refY_, shiftX_;
   double refOffset_ = 0.0;

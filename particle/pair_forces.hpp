@@ -142,6 +142,8 @@ struct PairKernelInput {
   const double *x, *y, *vx, *vy;
   const std::int32_t *first, *second;
   const double* pairDiameter;  // d_ij per pair
+  const std::uint8_t* pairCode;  // or null: d_ij = codeDiameter[pairCode[p]] (two sizes)
+  const double* codeDiameter;
   LeesEdwardsBox box;
   double cutoffFactor;  // pair cutoff in units of d_ij
   double damping;       // b
@@ -239,10 +241,19 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
   const std::size_t n = s.size();
   const std::size_t pairs = list.pairCount();
-  const PairKernelInput in{
-      s.x.data(),         s.y.data(),        s.vx.data(),           s.vy.data(),
-      list.pairFirst(),   list.pairSecond(), list.pairDiameter(),   box,
-      potential.cutoff(), fp.damping,        fp.rate * box.length()};
+  const PairKernelInput in{s.x.data(),
+                           s.y.data(),
+                           s.vx.data(),
+                           s.vy.data(),
+                           list.pairFirst(),
+                           list.pairSecond(),
+                           list.pairDiameter(),
+                           list.pairCode(),
+                           list.pairCodeDiameters(),
+                           box,
+                           potential.cutoff(),
+                           fp.damping,
+                           fp.rate * box.length()};
   const int threads = engineThreads(n);
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));

@@ -63,6 +63,10 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
                             std::size_t pairCount, Chunk& out) {
   const MinimumImageSimd image(in.box);
   const __m512d cut = _mm512_set1_pd(in.cutoffFactor);
+  // two sizes: d_ij from the pair's one-byte code and a four-entry table, not an 8-byte stream
+  const std::uint8_t* codes = in.pairCode;
+  const __m512d codeDiameter =
+      codes != nullptr ? _mm512_maskz_loadu_pd(0x0f, in.codeDiameter) : _mm512_setzero_pd();
   const __m512d jump = _mm512_set1_pd(in.jump);
   const __m256i lane = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
   std::int32_t* __restrict nearPair = out.nearPair.data();
@@ -89,7 +93,12 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
     __m512d xi, yi, vxi, vyi, xj, yj, vxj, vyj;
     loadRecords(rec, ii, xi, yi, vxi, vyi);
     loadRecords(rec, jj, xj, yj, vxj, vyj);
-    const __m512d dij = _mm512_maskz_loadu_pd(active, in.pairDiameter + p);
+    const __m512d dij =
+        codes != nullptr
+            ? _mm512_permutexvar_pd(
+                  _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(codes + p))),
+                  codeDiameter)
+            : _mm512_maskz_loadu_pd(active, in.pairDiameter + p);
     __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj);
     const __m512d shiftY = image.apply(dx, dy);
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
