@@ -16,13 +16,19 @@ namespace {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
+// threeSizes: a third diameter for every seventh particle, so that the packed kernel reads d_ij
+// per pair instead of the two-size code table
 template <class Potential>
-void expectSameBits(const Potential& pot, double strain, double rate, int threads) {
+void expectSameBits(const Potential& pot, double strain, double rate, int threads,
+                    bool threeSizes = false) {
   SystemParams p;
   p.n = 3001;  // not a multiple of 8: chunks end in partial vectors
   p.phi = 0.82;
   p.seed = 5;
   ParticleState s = randomState(p);
+  if (threeSizes) {
+    for (std::size_t i = 0; i < s.size(); i += 7) s.diameter[i] = 1.2;
+  }
   for (std::size_t i = 0; i < s.size(); ++i) {  // velocities of either sign, of order 0.1
     s.vx[i] = 0.1 * std::sin(1.3 * static_cast<double>(i));
     s.vy[i] = 0.1 * std::cos(0.7 * static_cast<double>(i));
@@ -31,6 +37,7 @@ void expectSameBits(const Potential& pot, double strain, double rate, int thread
   box.setStrain(strain);
   NeighborList list(pot.cutoff(), 0.3);
   list.build(s, box, true);
+  ASSERT_EQ(list.pairCode() == nullptr, threeSizes);
   ParticleState generic = s, packed = s;
   PairBuffer bufferGeneric, bufferPacked;
   omp_set_num_threads(threads);
@@ -64,6 +71,7 @@ TEST(PairKernelSimd, PackedKernelGivesTheGenericKernelsBits) {
       expectSameBits(SoftAttraction{0.05}, strain, 0.02, threads);
       expectSameBits(SoftAttraction{2e-4}, strain, 1e-4, threads);
       expectSameBits(HarmonicRepulsion{}, strain, 0.02, threads);
+      expectSameBits(SoftAttraction{0.05}, strain, 0.02, threads, true);
     }
   }
 #else
