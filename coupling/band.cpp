@@ -75,7 +75,8 @@ void perParticle(const particle::Simulation& sim, std::vector<double>& stress,
 }
 
 void writeProfiles(const std::string& path, const std::vector<particle::FlowProfilesResult>& profiles,
-                   const std::vector<particle::BandResult>& bands, const std::vector<double>& rates) {
+                   const std::vector<particle::BandResult>& bands, const std::vector<double>& rates,
+                   double length) {
   Hdf5File file(path);
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     const hid_t g = file.group(fmt::format("rate_{:02d}", k));
@@ -95,6 +96,12 @@ void writeProfiles(const std::string& path, const std::vector<particle::FlowProf
     writeDataset(g, "centred_y", bands[k].centredY);
     writeDataset(g, "centred_local_rate", bands[k].centredRate);
     writeDataset(g, "centred_local_rate_sem", bands[k].centredRateSem);
+    // per unit-strain window: its strain at the end and its centred local-rate profile (the
+    // profiles the threshold fraction and its bootstrap use), to follow the band over strain
+    std::vector<double> strainEnd;
+    for (const auto& w : p.windows) strainEnd.push_back(w.strainEnd);
+    writeDataset(g, "window_strain_end", strainEnd);
+    if (!p.windows.empty()) writeDataset2d(g, "centred_window_local_rate", centredWindowProfiles(p, bands[k], length));
   }
 }
 
@@ -164,14 +171,23 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           }
           point["band"]["centre_series"] = centres;
           // model-free fraction (coupling/band_fraction.hpp): for interfaces too wide for the fit
-          const ThresholdFraction tf =
-              thresholdFraction(centredWindowProfiles(profiles[k], bands[k], length), length);
+          const auto centredWindows = centredWindowProfiles(profiles[k], bands[k], length);
+          const ThresholdFraction tf = thresholdFraction(centredWindows, length);
+          // the same measure on each window alone (noisier), to see whether the band still evolves
+          std::vector<Json> windowSeries;
+          for (std::size_t w = 0; w < centredWindows.size(); ++w) {
+            double f = 0, lo = 0, hi = 0;
+            thresholdFractionOfProfile(centredWindows[w], length, ThresholdOptions{}, f, lo, hi);
+            windowSeries.push_back({{"strain_end", profiles[k].windows[w].strainEnd},
+                                    {"fraction_high", f}, {"rate_low", lo}, {"rate_high", hi}});
+          }
           point["band_threshold"] = {{"banded", tf.banded},
                                      {"fraction_high", meanSem(tf.fraction, tf.fractionSem)},
                                      {"rate_low", meanSem(tf.gLow, tf.gLowSem)},
                                      {"rate_high", meanSem(tf.gHigh, tf.gHighSem)},
                                      {"windows", tf.windows},
-                                     {"resamples", tf.resamples}};
+                                     {"resamples", tf.resamples},
+                                     {"window_series", windowSeries}};
           point["profile"] = {{"y", bands[k].centredY},
                               {"local_rate", bands[k].centredRate},
                               {"local_rate_sem", bands[k].centredRateSem}};
@@ -190,7 +206,7 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
   for (std::size_t r = 0; r < runs; ++r) {
     if (!errors[r].empty()) throw std::runtime_error(fmt::format("band run {}: {}", r, errors[r]));
   }
-  writeProfiles((std::filesystem::path(outDir) / "band.h5").string(), profiles, bands, bs.rates);
+  writeProfiles((std::filesystem::path(outDir) / "band.h5").string(), profiles, bands, bs.rates, length);
   Json summary;
   summary["command"] = "band";
   summary["n"] = ps.system.n;

@@ -19,6 +19,26 @@ void writeDataset(hid_t location, const std::string& name, const std::vector<dou
   H5Sclose(space);
 }
 
+void writeDataset2d(hid_t location, const std::string& name, const std::vector<std::vector<double>>& rows) {
+  const hsize_t dims[2] = {rows.size(), rows.empty() ? 0 : rows.front().size()};
+  std::vector<double> flat;
+  flat.reserve(dims[0] * dims[1]);
+  for (const auto& r : rows) {
+    if (r.size() != dims[1]) throw std::invalid_argument("HDF5 dataset " + name + ": rows of unequal length");
+    flat.insert(flat.end(), r.begin(), r.end());
+  }
+  const hid_t space = H5Screate_simple(2, dims, nullptr);
+  const hid_t set = H5Dcreate2(location, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT);
+  if (set < 0) {
+    H5Sclose(space);
+    throw std::runtime_error("cannot create HDF5 dataset " + name);
+  }
+  if (!flat.empty()) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data());
+  H5Dclose(set);
+  H5Sclose(space);
+}
+
 Hdf5File::Hdf5File(std::string path)
     : path_(std::move(path)),
       file_(H5Fcreate((path_ + ".tmp").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)) {

@@ -10,6 +10,8 @@ namespace rheoband::coupling {
 
 // A 1D double dataset `name` under `location` (a file or group id).
 void writeDataset(hid_t location, const std::string& name, const std::vector<double>& data);
+// A 2D double dataset rows x cols (row-major; all rows of equal length, at least one row).
+void writeDataset2d(hid_t location, const std::string& name, const std::vector<std::vector<double>>& rows);
 
 class Hdf5File {
  public:

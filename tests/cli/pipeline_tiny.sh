@@ -57,6 +57,16 @@ f1 = json.load(open(f"{w}/p/fit/summary.json"))
 f2 = json.load(open(f"{w}/f/summary.json"))
 assert [m["parameters"] for m in f1["models"]] == [m["parameters"] for m in f2["models"]]
 assert p["kappa"] == 0.5
+# the per-window threshold series and the per-window centred profiles behind it
+import h5py
+pt = b["points"][0]
+series = pt["band_threshold"]["window_series"]
+assert len(series) == pt["band"]["windows"] == pt["band_threshold"]["windows"] >= 1
+assert all(0.0 <= s["fraction_high"] <= 1.0 and s["rate_low"] <= s["rate_high"] for s in series)
+with h5py.File(f"{w}/p/band/band.h5") as h:
+    g = h["rate_00"]
+    assert g["centred_window_local_rate"].shape == (len(series), g["y"].shape[0])
+    assert list(g["window_strain_end"][:]) == [s["strain_end"] for s in series]
 print("pipeline files round-trip")
 PY
 # too few rates for the fit: exit 2, the earlier fit untouched
