@@ -5,7 +5,10 @@ For each rate: the threshold fraction (coupling/band_fraction.hpp, re-implemente
 mean centred local-rate profile over blocks of BLOCK unit-strain windows, its plateau rates, the
 mean band centre of the block, and the mean stress_xy of the run over the same strains.
 
-    /usr/bin/python3 examples/searches/fourth_windows.py DIR [BLOCK=4]
+    /usr/bin/python3 examples/searches/fourth_windows.py DIR [BLOCK=4] [PNG]
+
+With PNG: a figure of the block fractions and the stress against strain, and of the first and
+last block's centred profiles (first rate only).
 """
 import json
 import math
@@ -38,6 +41,8 @@ def threshold(g, length):
 def main():
     out = sys.argv[1]
     block = int(sys.argv[2]) if len(sys.argv) > 2 else 4
+    png = sys.argv[3] if len(sys.argv) > 3 else None
+    rows = []
     summary = json.load(open(f"{out}/summary.json"))
     length = summary["height"]
     with h5py.File(f"{out}/band.h5") as h:
@@ -63,8 +68,32 @@ def main():
                 s1 = end[sl][-1]
                 st = (stress[(strain > s0) & (strain <= s1)].mean() if stress is not None
                       else math.nan)
+                if k == 0:
+                    rows.append((s0, s1, f, st, np.nanmean(win[sl], axis=0) / rate))
                 print(f"  {s0:5.1f}-{s1:5.1f}  {f:.3f}     {lo / rate:6.3f}     {hi / rate:6.2f}"
                       f"   {np.mean(centre[sl]):6.1f}  {st:.3e}")
+
+    if png:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
+        mid = [0.5 * (r[0] + r[1]) for r in rows]
+        a.plot(mid, [r[2] for r in rows], "o-", label="threshold fraction (blocks)")
+        a.set_xlabel("strain")
+        a.set_ylabel("fluid fraction")
+        a2 = a.twinx()
+        a2.plot(mid, [r[3] for r in rows], "s--", color="C3", label="stress_xy")
+        a2.set_ylabel("stress_xy", color="C3")
+        a.legend(loc="upper right", fontsize=8)
+        y = np.arange(len(rows[0][4])) * length / len(rows[0][4])
+        for r in (rows[0], rows[-1]):
+            b.plot(y, r[4], label=f"strain {r[0]:.0f}-{r[1]:.0f}")
+        b.set_xlabel("y (centred)")
+        b.set_ylabel("local rate / applied")
+        b.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(png, dpi=100)
 
 
 if __name__ == "__main__":
