@@ -5,18 +5,26 @@
 
 namespace rheoband::coupling {
 
-void writeDataset(hid_t location, const std::string& name, const std::vector<double>& data) {
-  const hsize_t n = data.size();
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
+namespace {
+// A double dataset of the given shape (1 or 2 dimensions), created and written in one go.
+void writeDoubles(hid_t location, const std::string& name, int rank, const hsize_t* dims,
+                  const double* data, std::size_t count) {
+  const hid_t space = H5Screate_simple(rank, dims, nullptr);
   const hid_t set = H5Dcreate2(location, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
                                H5P_DEFAULT, H5P_DEFAULT);
   if (set < 0) {
     H5Sclose(space);
     throw std::runtime_error("cannot create HDF5 dataset " + name);
   }
-  if (!data.empty()) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  if (count > 0) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   H5Dclose(set);
   H5Sclose(space);
+}
+}  // namespace
+
+void writeDataset(hid_t location, const std::string& name, const std::vector<double>& data) {
+  const hsize_t n = data.size();
+  writeDoubles(location, name, 1, &n, data.data(), data.size());
 }
 
 void writeDataset2d(hid_t location, const std::string& name, const std::vector<std::vector<double>>& rows) {
@@ -27,16 +35,7 @@ void writeDataset2d(hid_t location, const std::string& name, const std::vector<s
     if (r.size() != dims[1]) throw std::invalid_argument("HDF5 dataset " + name + ": rows of unequal length");
     flat.insert(flat.end(), r.begin(), r.end());
   }
-  const hid_t space = H5Screate_simple(2, dims, nullptr);
-  const hid_t set = H5Dcreate2(location, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                               H5P_DEFAULT, H5P_DEFAULT);
-  if (set < 0) {
-    H5Sclose(space);
-    throw std::runtime_error("cannot create HDF5 dataset " + name);
-  }
-  if (!flat.empty()) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data());
-  H5Dclose(set);
-  H5Sclose(space);
+  writeDoubles(location, name, 2, dims, flat.data(), flat.size());
 }
 
 Hdf5File::Hdf5File(std::string path)
