@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "particle/drift.hpp"
+
 namespace rheoband::particle {
 
 namespace {
@@ -26,73 +28,6 @@ double sumById(const std::vector<double>& values, const ParticleState& s,
   return total;
 }
 
-struct DriftArrays {
-  double* records;  // (x, y, vx, vy) per particle
-  const double* force;  // (fx, fy) per particle
-  double *unwrapX, *unwrapY;
-  const double *refX, *refY;  // the list's reference positions
-  double* cellShift;
-};
-struct DriftParams {
-  double dt, half, length, offset, jump, invLength, jumpDt;
-};
-
-// First half kick, drift and Lees-Edwards remap of particles [begin, end); with kPendingKick
-// the deferred closing kick of the last step first (the same operations as applying it then).
-// Accumulates the blow-up flag and the largest squared displacement since the list build.
-template <bool kPendingKick>
-void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, std::size_t end,
-                int& escapedOut, double& maxD2Out) {
-  double* __restrict records = a.records;
-  const double* __restrict force = a.force;
-  double* __restrict ux = a.unwrapX;
-  double* __restrict uy = a.unwrapY;
-  const double* __restrict refX = a.refX;
-  const double* __restrict refY = a.refY;
-  double* __restrict cellShift = a.cellShift;
-  const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
-  const double invLength = p.invLength, jumpDt = p.jumpDt;
-  int escaped = 0;
-  double maxD2 = 0.0;
-#pragma omp simd reduction(| : escaped) reduction(max : maxD2)
-  for (std::size_t i = begin; i < end; ++i) {
-    const double fx = force[2 * i], fy = force[2 * i + 1];
-    double vx = records[4 * i + 2], vy = records[4 * i + 3];
-    if constexpr (kPendingKick) {
-      vx += half * fx;
-      vy += half * fy;
-    }
-    const double vxHalf = vx + half * fx;
-    const double vyHalf = vy + half * fy;
-    double x = records[4 * i] + dt * vxHalf;
-    double y = records[4 * i + 1] + dt * vyHalf;
-    const double x0 = x;
-    // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
-    // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
-    // net crossings of y so far: in the sheared plane the particle streams faster than its
-    // image in the cell by that many velocity jumps
-    const double images = std::nearbyint(uy[i] * invLength);
-    const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
-    y -= crossed * length;
-    x -= crossed * offset;
-    uy[i] += crossed * length;
-    // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
-    x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
-    x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
-    // a particle that left the cell anyway (or became NaN) is a blow-up, reported below
-    escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-    cellShift[i] += x0 - x;
-    ux[i] += (x0 - x) + images * jumpDt;
-    records[4 * i] = x;
-    records[4 * i + 1] = y;
-    records[4 * i + 2] = vxHalf - crossed * jump;
-    records[4 * i + 3] = vyHalf;
-    const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
-    maxD2 = std::max(maxD2, dx * dx + dy * dy);
-  }
-  escapedOut |= escaped;
-  maxD2Out = std::max(maxD2Out, maxD2);
-}
 }  // namespace
 
 BlowUp::BlowUp(long long stepIndex, long long id, const std::string& what)
@@ -245,9 +180,9 @@ double Simulation::driftAndRemap() {
   auto body = [&](std::size_t t, std::size_t nt, int& escapedOut, double& maxD2Out) {
     const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
     if (pendingKick) {
-      driftRange<true>(arrays, params, begin, end, escapedOut, maxD2Out);
+      driftRangeFastest<true>(arrays, params, begin, end, escapedOut, maxD2Out);
     } else {
-      driftRange<false>(arrays, params, begin, end, escapedOut, maxD2Out);
+      driftRangeFastest<false>(arrays, params, begin, end, escapedOut, maxD2Out);
     }
   };
   const int threads = engineThreads(n);

@@ -4,8 +4,13 @@
 // skipped where the compiler does not target AVX-512.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
 
+#include "particle/drift.hpp"
 #include "particle/initial_state.hpp"
 #include "particle/neighbor_list.hpp"
 #include "particle/pair_forces.hpp"
@@ -76,5 +81,90 @@ TEST(PairKernelSimd, PackedKernelGivesTheGenericKernelsBits) {
   }
 #else
   GTEST_SKIP() << "the compiler does not target AVX-512 here: the packed kernel is not built";
+#endif
+}
+
+namespace {
+
+// Arrays for a drift of n particles in a box of side 10: positions anywhere in the cell, steps
+// of up to a unit (many particles cross the y and x boundaries), unwrapped y several images away
+struct DriftCase {
+  std::vector<double> records, force, ux, uy, refX, refY, cellShift;
+  explicit DriftCase(std::size_t n, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (double v : {10.0 * unit(rng), 10.0 * unit(rng), 4.0 * unit(rng) - 2.0,
+                       4.0 * unit(rng) - 2.0})
+        records.push_back(v);
+      force.push_back(2.0 * unit(rng) - 1.0);
+      force.push_back(2.0 * unit(rng) - 1.0);
+      const double image = std::floor(7.0 * unit(rng)) - 3.0;
+      uy.push_back(10.0 * image + 2.0 * unit(rng) - 1.0);  // rounds up or down
+      ux.push_back(100.0 * unit(rng));
+      refX.push_back(10.0 * unit(rng));
+      refY.push_back(uy.back() + records[4 * i + 1] + 0.1 * unit(rng));
+      cellShift.push_back(20.0 * unit(rng) - 10.0);
+    }
+    records[4 * 5 + 1] = 0.0;   // exactly on the lower edge
+    records[4 * 6] = 0.0;  // drifts to -1e-17, and -1e-17 + L rounds to L
+    records[4 * 6 + 2] = -2e-17;
+    force[2 * 6] = 0.0;
+  }
+  DriftArrays arrays() {
+    return {records.data(), force.data(), ux.data(), uy.data(), refX.data(), refY.data(),
+            cellShift.data()};
+  }
+};
+
+template <bool kPendingKick>
+void expectSameDrift(DriftCase reference, DriftCase simd, std::size_t begin, std::size_t end,
+                     double offset, bool expectEscape) {
+  const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15};
+  int escapedA = 0, escapedB = 0;
+  double maxA = 0.0, maxB = 0.0;
+  driftRange<kPendingKick>(reference.arrays(), p, begin, end, escapedA, maxA);
+  driftRangeSimd<kPendingKick>(simd.arrays(), p, begin, end, escapedB, maxB);
+  EXPECT_EQ(escapedA, expectEscape ? 1 : 0);
+  EXPECT_EQ(escapedA, escapedB);
+  EXPECT_TRUE(sameBits(maxA, maxB)) << maxA << " " << maxB;
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b, const char* name) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_TRUE(sameBits(a[k], b[k]) || (std::isnan(a[k]) && std::isnan(b[k])))
+          << name << "[" << k << "]: " << a[k] << " vs " << b[k];
+  };
+  same(reference.records, simd.records, "records");
+  same(reference.ux, simd.ux, "unwrapX");
+  same(reference.uy, simd.uy, "unwrapY");
+  same(reference.cellShift, simd.cellShift, "cellShift");
+}
+
+}  // namespace
+
+// The AVX-512 drift against the reference loop: positions, velocities (with the pending kick
+// and the velocity jump across y), unwrapped and cell-frame coordinates, the largest
+// displacement and the blow-up flag, bit for bit; ranges that start and end inside a vector.
+TEST(DriftSimd, GivesTheReferenceBits) {
+#if defined(__AVX512F__)
+  const DriftCase plain(1013, 7);
+  std::size_t crossings = 0;  // the case must exercise the remap
+  for (std::size_t i = 0; i < 1013; ++i) {
+    const double y = plain.records[4 * i + 1] + 0.5 * (plain.records[4 * i + 3] +
+                                                       0.25 * plain.force[2 * i + 1]);
+    crossings += (y < 0.0 || y >= 10.0) ? 1 : 0;
+  }
+  ASSERT_GT(crossings, 30u);
+  for (double offset : {3.7, -2.1}) {
+    expectSameDrift<true>(plain, plain, 3, 1013, offset, false);
+    expectSameDrift<false>(plain, plain, 0, 1000, offset, false);
+  }
+  DriftCase escaping = plain;
+  escaping.records[4 * 100 + 2] = 1e3;  // flies out of the cell in one step
+  expectSameDrift<true>(escaping, escaping, 0, 1013, 3.7, true);
+  DriftCase notFinite = plain;
+  notFinite.force[2 * 1003 + 1] = std::numeric_limits<double>::quiet_NaN();  // last vector
+  expectSameDrift<false>(notFinite, notFinite, 8, 1008, -2.1, true);
+#else
+  GTEST_SKIP() << "the compiler does not target AVX-512 here: the vectorized drift is not built";
 #endif
 }
