@@ -109,7 +109,56 @@ struct HaloPair {
   double fx, fy;
   PairTerms terms;  // sampled steps only
 };
+// The particle ranges of the threads in the force pass and the drift. The sums do not depend on
+// them (see computePairForces), so they need not be equal: after each pass they move towards
+// equal times, because cores are not equally fast. On this 2-vCPU machine one core computes the
+// same range up to 1.5x slower than the other while both are busy.
+struct ThreadRanges {
+  std::vector<std::size_t> bounds;  // thread t owns particles [bounds[t], bounds[t + 1])
+  std::vector<double> seconds;      // per thread: its time for its range in the last pass
+  bool adaptive = true;             // false: keep the bounds as set (tests)
+  // Equal ranges when the particle or thread count changed.
+  void prepare(std::size_t n, int threads) {
+    const auto count = static_cast<std::size_t>(threads);
+    if (bounds.size() == count + 1 && bounds.back() == n) return;
+    bounds.resize(count + 1);
+    for (std::size_t t = 0; t <= count; ++t) bounds[t] = n * t / count;
+    seconds.assign(kStride * count, 0.0);
+  }
+  std::size_t begin(std::size_t t) const { return bounds[t]; }
+  std::size_t end(std::size_t t) const { return bounds[t + 1]; }
+  double& time(std::size_t t) { return seconds[kStride * t]; }  // one cache line per thread
+  // Half way from the present ranges to those that the measured speeds would make equal in time,
+  // in multiples of 8 particles; every thread keeps at least a quarter of an equal share.
+  void rebalance() {
+    const std::size_t count = bounds.size() - 1, n = bounds.back();
+    if (!adaptive || count < 2) return;
+    std::vector<double> speed(count);
+    double total = 0.0;
+    for (std::size_t t = 0; t < count; ++t) {
+      if (!(time(t) > 0.0)) return;
+      speed[t] = static_cast<double>(end(t) - begin(t)) / time(t);
+      total += speed[t];
+    }
+    const double floor = 0.25 * static_cast<double>(n) / static_cast<double>(count);
+    double edge = 0.0;
+    for (std::size_t t = 0; t + 1 < count; ++t) {
+      const double present = static_cast<double>(end(t) - begin(t));
+      const double share = std::max(floor, static_cast<double>(n) * speed[t] / total);
+      edge += 0.5 * (present + share);
+      const auto rounded = static_cast<std::size_t>(edge / 8.0 + 0.5) * 8;
+      const std::size_t low = bounds[t] + 1, high = n - (count - 1 - t);
+      bounds[t + 1] = std::clamp(rounded, std::min(low, high), high);
+      edge = static_cast<double>(bounds[t + 1]);
+    }
+  }
+
+ private:
+  static constexpr std::size_t kStride = 8;
+};
+
 struct PairBuffer {
+  ThreadRanges ranges;
   std::vector<PairChunk> chunk;             // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
   std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1
@@ -265,10 +314,13 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   bool nonFinite = false;
   // One thread runs the body directly: a parallel region of one costs microseconds per step,
   // a tenth of a step at N = 1e3. (Its barriers then bind to the one-thread team: no-ops.)
+  ThreadRanges& ranges = buffer.ranges;
+  ranges.prepare(n, threads);
   auto body = [&](std::size_t t, std::size_t nt, double& minXOut, bool& nonFiniteOut) {
     double* __restrict force = forceData;
     const std::int32_t* __restrict second = list.pairSecond();
-    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+    const std::size_t begin = ranges.begin(t), end = ranges.end(t);
+    const double started = nt > 1 ? omp_get_wtime() : 0.0;
     if (kPacked && !recordsCurrent) {  // (recordsCurrent: the integrator keeps them)
       for (std::size_t i = begin; i < end; ++i) {
         records[4 * i] = s.x[i];
@@ -344,6 +396,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       }
       i1 = i0;
     }
+    if (nt > 1) ranges.time(t) = omp_get_wtime() - started;
 #pragma omp barrier
     // the halos of the earlier threads, nearest first: their pairs have lower first indices
     for (std::size_t u = t; u-- > 0;) {
@@ -386,6 +439,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
 #pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
     body(static_cast<std::size_t>(omp_get_thread_num()),
          static_cast<std::size_t>(omp_get_num_threads()), minX, nonFinite);
+    ranges.rebalance();
   }
   PairForceResult result;
   result.nonFinite = nonFinite;

@@ -177,21 +177,22 @@ double Simulation::driftAndRemap() {
   const DriftArrays arrays{records, force, ux, uy, refX, refY, cellShift};
   const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt};
   const bool pendingKick = kickPending_;
-  auto body = [&](std::size_t t, std::size_t nt, int& escapedOut, double& maxD2Out) {
-    const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+  const int threads = engineThreads(n);
+  ThreadRanges& ranges = pairBuffer_.ranges;  // those of the force pass, balanced there
+  ranges.prepare(n, threads);
+  auto body = [&](std::size_t t, int& escapedOut, double& maxD2Out) {
+    const std::size_t begin = ranges.begin(t), end = ranges.end(t);
     if (pendingKick) {
       driftRangeFastest<true>(arrays, params, begin, end, escapedOut, maxD2Out);
     } else {
       driftRangeFastest<false>(arrays, params, begin, end, escapedOut, maxD2Out);
     }
   };
-  const int threads = engineThreads(n);
   if (threads == 1) {  // no parallel region for one thread (see computePairForces)
-    body(0, 1, escaped, maxD2);
+    body(0, escaped, maxD2);
   } else {
 #pragma omp parallel num_threads(threads) reduction(| : escaped) reduction(max : maxD2)
-    body(static_cast<std::size_t>(omp_get_thread_num()),
-         static_cast<std::size_t>(omp_get_num_threads()), escaped, maxD2);
+    body(static_cast<std::size_t>(omp_get_thread_num()), escaped, maxD2);
   }
   kickPending_ = false;
   stateCurrent_ = false;

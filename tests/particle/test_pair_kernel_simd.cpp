@@ -168,3 +168,62 @@ TEST(DriftSimd, GivesTheReferenceBits) {
   GTEST_SKIP() << "the compiler does not target AVX-512 here: the vectorized drift is not built";
 #endif
 }
+
+// The thread ranges follow the cores' measured speeds, so the sums must not depend on them:
+// forces (and the pair sums of a sampled step) with skewed ranges, including a thread of one
+// particle and ranges that cut through a chunk, equal those of one thread bit for bit.
+TEST(ThreadRanges, AnyPartitionGivesTheOneThreadBits) {
+  SystemParams p;
+  p.n = 3001;
+  p.phi = 0.82;
+  p.seed = 9;
+  ParticleState s = randomState(p);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.vx[i] = 0.1 * std::sin(1.3 * static_cast<double>(i));
+    s.vy[i] = 0.1 * std::cos(0.7 * static_cast<double>(i));
+  }
+  LeesEdwardsBox box(boxLength(p));
+  box.setStrain(0.31);
+  const SoftAttraction pot{0.05};
+  NeighborList list(pot.cutoff(), 0.3);
+  list.build(s, box, true);
+  const ForceParams fp{0.7, 0.02};
+  threadGrain() = 1;
+  auto forces = [&](int threads, std::vector<std::size_t> bounds, bool sample) {
+    omp_set_num_threads(threads);
+    ParticleState copy = s;
+    PairBuffer buffer;
+    PairSums sums;
+    sums.resize(copy.size());
+    buffer.ranges.adaptive = false;
+    buffer.ranges.prepare(copy.size(), threads);
+    if (!bounds.empty()) buffer.ranges.bounds = bounds;
+    if (sample) {
+      computePairForces<SoftAttraction, true>(pot, fp, copy, box, list, buffer, &sums, 0.01);
+    } else {
+      computePairForces<SoftAttraction, false, FastestKernel>(pot, fp, copy, box, list, buffer,
+                                                              nullptr, 0.01);
+    }
+    EXPECT_EQ(buffer.ranges.bounds, bounds.empty() ? buffer.ranges.bounds : bounds);
+    return std::make_pair(copy, sums);
+  };
+  for (const bool sample : {false, true}) {
+    const auto [one, oneSums] = forces(1, {}, sample);
+    const std::vector<std::vector<std::size_t>> partitions = {
+        {0, 2999, 3001}, {0, 1, 3001}, {0, 100, 1500, 1501, 3001}, {0, 777, 2100, 3001}};
+    for (const auto& bounds : partitions) {
+      const auto [many, manySums] = forces(static_cast<int>(bounds.size()) - 1, bounds, sample);
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        ASSERT_TRUE(sameBits(one.fx[i], many.fx[i])) << "particle " << i << " bounds " << bounds[1];
+        ASSERT_TRUE(sameBits(one.fy[i], many.fy[i])) << "particle " << i;
+        ASSERT_TRUE(sameBits(one.vx[i], many.vx[i])) << "particle " << i;
+        if (sample) {
+          ASSERT_TRUE(sameBits(oneSums.virialXY[i], manySums.virialXY[i])) << "particle " << i;
+          ASSERT_TRUE(sameBits(oneSums.energy[i], manySums.energy[i])) << "particle " << i;
+        }
+      }
+    }
+  }
+  threadGrain() = 8192;
+  omp_set_num_threads(2);
+}
