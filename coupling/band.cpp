@@ -27,6 +27,7 @@ struct BandScene {
   ParticleScene particles;
   std::vector<double> rates;
   bool ramp = false;
+  std::size_t seeds = 1;  // independent runs per rate (or ramp), seeds system.seed, +1, ...
   int bins = 0;
   double windowStrain = 1.0;
 };
@@ -55,6 +56,7 @@ BandScene readBandScene(const Scene& scene) {
   b.bins = static_cast<int>(scene.integer("band.bins", std::max(10, static_cast<int>(length / 2.0)),
                                           closed(4, 100000)));
   b.windowStrain = scene.real("band.window_strain", 1.0, above(0.0));
+  b.seeds = static_cast<std::size_t>(scene.integer("band.seeds", 1, closed(1, 100)));
   particle::validate(ps.system, ps.integrator);
   return b;
 }
@@ -112,8 +114,11 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
   const auto& ps = bs.particles;
   std::filesystem::create_directories(outDir);
   const std::string sceneText = scene.toToml();
-  const std::size_t runs = bs.ramp ? 1 : bs.rates.size();
-  const std::size_t profilesCount = bs.rates.size();
+  // run r: seed index r / runsPerSeed; its rate (or the ramp) r % runsPerSeed. Point k of
+  // seed index s and rate index i: k = s * rates + i.
+  const std::size_t runsPerSeed = bs.ramp ? 1 : bs.rates.size();
+  const std::size_t runs = runsPerSeed * bs.seeds;
+  const std::size_t profilesCount = bs.rates.size() * bs.seeds;
   std::vector<particle::FlowProfilesResult> profiles(profilesCount);
   std::vector<particle::BandResult> bands(profilesCount);
   std::vector<Json> points(profilesCount);
@@ -132,7 +137,10 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
       try {
         const std::string dir = (std::filesystem::path(outDir) / fmt::format("run_{:02d}", r)).string();
         std::filesystem::create_directories(dir);
-        particle::ShearRunOptions o = shearOptions(ps, bs.rates[r]);
+        const std::size_t seedIndex = r / runsPerSeed, rateIndex = r % runsPerSeed;
+        particle::SystemParams system = ps.system;
+        system.seed += static_cast<std::uint64_t>(seedIndex);
+        particle::ShearRunOptions o = shearOptions(ps, bs.rates[rateIndex]);
         if (bs.ramp) {
           o.stages.clear();
           for (double rate : bs.rates) o.stages.push_back({rate, 0.0, ps.measureStrain});
@@ -143,7 +151,7 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
         o.checkpointPath = dir + "/checkpoint.bin";
         if (fresh) std::filesystem::remove(o.checkpointPath);
         std::vector<particle::FlowProfiles> local;
-        for (double rate : bs.ramp ? bs.rates : std::vector<double>{bs.rates[r]}) {
+        for (double rate : bs.ramp ? bs.rates : std::vector<double>{bs.rates[rateIndex]}) {
           local.emplace_back(particle::FlowProfileOptions{bs.bins, rate, bs.windowStrain});
         }
         std::vector<double> stress, contacts;
@@ -151,16 +159,17 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           perParticle(sim, stress, contacts);
           local[stage].sample(sim.state(), sim.box(), sim.time(), {&stress, &contacts});
         };
-        const particle::ShearRunResult run = particle::runShear(ps.system, ps.integrator, o);
+        const particle::ShearRunResult run = particle::runShear(system, ps.integrator, o);
         if (run.stopped) throw std::runtime_error("run stopped");
         for (std::size_t s = 0; s < local.size(); ++s) {
           local[s].closeWindow();
-          const std::size_t k = bs.ramp ? s : r;
+          const std::size_t k = seedIndex * bs.rates.size() + (bs.ramp ? s : rateIndex);
           profiles[k] = local[s].result();
           particle::BandAnalysis analysis;
           analysis.addWindows(profiles[k], length);
           bands[k] = analysis.result();
           Json point = stageJson(run.stages[s]);
+          point["seed"] = system.seed;
           point["band"] = bandFitJson(bands[k].centredFit);
           point["band"]["banded_window_fraction"] = bands[k].bandedFraction;
           point["band"]["windows"] = bands[k].fits.size();
@@ -206,16 +215,23 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
   for (std::size_t r = 0; r < runs; ++r) {
     if (!errors[r].empty()) throw std::runtime_error(fmt::format("band run {}: {}", r, errors[r]));
   }
-  writeProfiles((std::filesystem::path(outDir) / "band.h5").string(), profiles, bands, bs.rates, length);
+  std::vector<double> pointRates;
+  for (std::size_t seed = 0; seed < bs.seeds; ++seed) {
+    pointRates.insert(pointRates.end(), bs.rates.begin(), bs.rates.end());
+  }
+  writeProfiles((std::filesystem::path(outDir) / "band.h5").string(), profiles, bands, pointRates, length);
   Json summary;
   summary["command"] = "band";
   summary["n"] = ps.system.n;
   summary["height"] = length;
   summary["ramp"] = bs.ramp;
+  summary["seeds_per_rate"] = bs.seeds;
   summary["points"] = points;
-  double cpu = 0;
-  for (const auto& p : points) cpu += p.value("cpu_seconds", 0.0);
-  summary["cpu_seconds"] = bs.ramp ? points.front().value("cpu_seconds", 0.0) : cpu;
+  double cpu = 0;  // a ramp's stages share their run's time: count it once per seed
+  for (std::size_t k = 0; k < points.size(); k += bs.ramp ? bs.rates.size() : 1) {
+    cpu += points[k].value("cpu_seconds", 0.0);
+  }
+  summary["cpu_seconds"] = cpu;
   summary["scene"] = sceneText;
   writeJsonFile(outDir, summary);
   return summary;

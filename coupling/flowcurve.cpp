@@ -123,9 +123,8 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
       throw std::runtime_error(fmt::format("rate {}: {}", rates[job / seeds], errors[job]));
     }
   }
-  // One point per rate. With several seeds: the mean over seeds, and as its error the larger of
-  // the seed-to-seed standard error and the combined block errors (small systems at low rates
-  // scatter far more from seed to seed than their block errors say).
+  // One point per rate. With several seeds: the mean over seeds (combineSeeds: small systems at
+  // low rates scatter far more from seed to seed than their block errors say).
   std::vector<Json> points;
   double cpu = 0;
   for (std::size_t k = 0; k < rates.size(); ++k) {
@@ -133,22 +132,10 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
     if (seeds > 1) {
       for (auto& [key, value] : point.items()) {
         if (!value.is_object() || !value.contains("mean")) continue;
-        std::vector<double> means, sems;
-        for (std::size_t r = 0; r < seeds; ++r) {
-          const Json& v = runs[k * seeds + r][key];
-          if (!v["mean"].is_number()) continue;
-          means.push_back(v["mean"].get<double>());
-          sems.push_back(v["sem"].is_number() ? v["sem"].get<double>() : 0.0);
-        }
-        if (means.empty()) continue;
-        double m = 0, var = 0, sem2 = 0;
-        for (double x : means) m += x;
-        m /= static_cast<double>(means.size());
-        for (double x : means) var += (x - m) * (x - m);
-        var /= std::max<double>(1.0, static_cast<double>(means.size()) - 1.0);
-        for (double e : sems) sem2 += e * e;
-        const double n = static_cast<double>(means.size());
-        value = meanSem(m, std::max(std::sqrt(var / n), std::sqrt(sem2) / n));
+        std::vector<Json> perSeed;
+        for (std::size_t r = 0; r < seeds; ++r) perSeed.push_back(runs[k * seeds + r][key]);
+        const Json combined = combineSeeds(perSeed);
+        if (!combined["mean"].is_null()) value = combined;
       }
       bool stationary = true;
       double wall = 0;

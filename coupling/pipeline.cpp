@@ -1,5 +1,6 @@
 #include "coupling/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -126,32 +127,69 @@ double calibrateKappa(const FittedCurve& fit, double height, double rate, double
 }
 
 Json compareRuns(const Json& prediction, const Json& band) {
-  Json rows = Json::array();
+  // the band points of each rate (one per seed), in the order of their first appearance
+  std::vector<std::pair<double, std::vector<const Json*>>> byRate;
   for (const auto& m : band["points"]) {
     const double rate = m["rate"].get<double>();
+    auto same = [&](const auto& entry) { return std::abs(entry.first - rate) <= 1e-9 * rate; };
+    const auto it = std::find_if(byRate.begin(), byRate.end(), same);
+    if (it == byRate.end()) {
+      byRate.push_back({rate, {&m}});
+    } else {
+      it->second.push_back(&m);
+    }
+  }
+  // A measure over several seeds: the seeds' mean (combineSeeds) when every seed bands by its
+  // criteria, else none (a seed that does not band has no fraction to average).
+  auto ensemble = [](const std::vector<const Json*>& runs, const char* measure, const char* key,
+                     bool& allBanded, int& bandedSeeds) {
+    std::vector<Json> values;
+    bandedSeeds = 0;
+    for (const Json* m : runs) {
+      const Json& b = (*m)[measure];
+      if (b["banded"].get<bool>()) {
+        ++bandedSeeds;
+        values.push_back(b[key]);
+      }
+    }
+    allBanded = bandedSeeds == static_cast<int>(runs.size());
+    return allBanded ? combineSeeds(values) : meanSem(NAN, NAN);
+  };
+  Json rows = Json::array();
+  for (const auto& [rate, runs] : byRate) {
     const Json* p = findByRate(prediction["predictions"], rate);
     if (p == nullptr) continue;
-    const Json& mb = m["band"];
-    const bool measuredBanded = mb["banded"].get<bool>();
+    bool banded = false;
+    int bandedSeeds = 0;
+    const Json measuredFraction = ensemble(runs, "band", "fraction_high", banded, bandedSeeds);
     Json row;
     row["rate"] = rate;
     row["predicted_banded"] = (*p)["banded"];
-    row["measured_banded"] = measuredBanded;
+    row["measured_banded"] = banded;
     row["predicted_fraction"] = (*p)["fraction_high"];
-    // an unbanded measured profile is homogeneous flow: fluid fraction 1 above the window
-    row["measured_fraction"] = measuredBanded ? mb["fraction_high"] : meanSem(NAN, NAN);
+    row["measured_fraction"] = measuredFraction;
     row["predicted_stress"] = (*p)["selected_stress"];
-    row["measured_stress"] = m["stress_xy"];
+    std::vector<Json> stresses;
+    for (const Json* m : runs) stresses.push_back((*m)["stress_xy"]);
+    row["measured_stress"] = combineSeeds(stresses);
     row["predicted_width"] = (*p)["interface_width"];
-    row["measured_width"] = measuredBanded ? mb["interface_width"] : meanSem(NAN, NAN);
+    row["measured_width"] = ensemble(runs, "band", "interface_width", banded, bandedSeeds);
     const double df = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction"]);
     row["fraction_difference"] = std::isfinite(df) ? Json(df) : Json(nullptr);
+    row["seeds"] = runs.size();
+    row["measured_banded_seeds"] = bandedSeeds;
     // the model-free measure (coupling/band_fraction.hpp), beside the tanh-pair one
-    if (m.contains("band_threshold")) {
-      const Json& t = m["band_threshold"];
-      row["measured_banded_threshold"] = t["banded"];
-      // as for the fit: a profile the criteria do not call banded has no fraction to compare
-      row["measured_fraction_threshold"] = t["banded"].get<bool>() ? t["fraction_high"] : meanSem(NAN, NAN);
+    if (runs.front()->contains("band_threshold")) {
+      row["measured_fraction_threshold"] =
+          ensemble(runs, "band_threshold", "fraction_high", banded, bandedSeeds);
+      row["measured_banded_threshold"] = banded;
+      row["measured_banded_threshold_seeds"] = bandedSeeds;
+      Json perSeed = Json::array();
+      for (const Json* m : runs) {
+        const Json& t = (*m)["band_threshold"];
+        perSeed.push_back(t["banded"].get<bool>() ? t["fraction_high"]["mean"] : Json(nullptr));
+      }
+      row["measured_fraction_threshold_per_seed"] = perSeed;
       const double dt = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction_threshold"]);
       row["fraction_difference_threshold"] = std::isfinite(dt) ? Json(dt) : Json(nullptr);
     }

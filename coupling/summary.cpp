@@ -1,5 +1,6 @@
 #include "coupling/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,24 @@ Json meanSem(double mean, double sem) {
   j["mean"] = std::isfinite(mean) ? Json(mean) : Json(nullptr);
   j["sem"] = std::isfinite(sem) ? Json(sem) : Json(nullptr);
   return j;
+}
+
+Json combineSeeds(const std::vector<Json>& values) {
+  std::vector<double> means, sems;
+  for (const Json& v : values) {
+    if (!v.is_object() || !v.contains("mean") || !v["mean"].is_number()) continue;
+    means.push_back(v["mean"].get<double>());
+    sems.push_back(v.contains("sem") && v["sem"].is_number() ? v["sem"].get<double>() : 0.0);
+  }
+  if (means.empty()) return meanSem(NAN, NAN);
+  const double n = static_cast<double>(means.size());
+  double m = 0, var = 0, sem2 = 0;
+  for (double x : means) m += x;
+  m /= n;
+  for (double x : means) var += (x - m) * (x - m);
+  var /= std::max(1.0, n - 1.0);
+  for (double e : sems) sem2 += e * e;
+  return meanSem(m, std::max(std::sqrt(var / n), std::sqrt(sem2) / n));
 }
 
 void writeJsonFile(const std::string& dir, const Json& content, const std::string& name) {

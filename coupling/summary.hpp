@@ -1,6 +1,7 @@
 #pragma once
 // summary.json: the small file beside every result that scripts and tests read.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +11,12 @@ using Json = nlohmann::ordered_json;
 
 // {"mean": m, "sem": s}; non-finite values become null so the file stays valid JSON.
 Json meanSem(double mean, double sem);
+
+// Mean over independent runs (seeds) of {"mean", "sem"} values. Its error is the larger of the
+// seed-to-seed standard error and the combined errors of the runs: a few runs of a small or
+// slowly evolving system scatter more from seed to seed than their block errors say, and one
+// run has no seed-to-seed error. Values without a mean are left out; none at all gives nulls.
+Json combineSeeds(const std::vector<Json>& values);
 
 // Creates DIR if needed and writes DIR/NAME through a temporary file and a rename, so a reader
 // never sees half a file.

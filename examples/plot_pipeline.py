@@ -3,6 +3,7 @@
 
   OUT/flow_curve.png      the small-N flow curve with error bars and the fits (plot_flowcurve.py)
   OUT/band_profiles.png   predicted and measured local-rate profiles, one panel per rate
+                          (and per seed: a row each with band.seeds > 1)
   OUT/fraction_vs_rate.png  fluid fraction against applied rate: measured points, the
                           continuum prediction and the lever-rule line
 
@@ -49,8 +50,11 @@ def main():
     height = band["height"]
 
     points = band["points"]
-    fig, axes = plt.subplots(1, len(points), figsize=(4.2 * len(points), 3.4), squeeze=False)
-    for ax, m in zip(axes[0], points):
+    seeds = band.get("seeds_per_rate", 1)  # band writes the points seed by seed
+    cols = len(points) // seeds
+    fig, axes = plt.subplots(seeds, cols, figsize=(4.2 * cols, 3.4 * seeds), squeeze=False)
+    for k, m in enumerate(points):
+        ax = axes[k // cols][k % cols]
         rate = m["rate"]
         p = next((q for q in pred["predictions"] if abs(q["rate"] - rate) <= 1e-9 * rate), None)
         prof = m["profile"]
@@ -63,7 +67,7 @@ def main():
             # the continuum profile has its fast band at L/2 like the centred measurement
             ax.plot(y, g, "-", label="continuum")
         ax.axhline(rate, color="grey", lw=0.8, ls=":")
-        ax.set_title(f"applied rate {rate:.3g}")
+        ax.set_title(f"applied rate {rate:.3g}" + (f", seed {m['seed']}" if seeds > 1 else ""))
         ax.set_xlabel("y")
         ax.set_xlim(0, height)
     axes[0][0].set_ylabel("local shear rate")

@@ -1,8 +1,13 @@
-// rheoband compare --predict DIR --band DIR: prediction against measurement, rate by rate.
+// rheoband compare --predict DIR --band DIR [--band DIR ...]: prediction against measurement,
+// rate by rate. Several --band directories (independent seeds of the same large runs) are
+// averaged rate by rate, like the seeds of one run with band.seeds.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "coupling/cli/common.hpp"
 #include "coupling/pipeline.hpp"
@@ -12,7 +17,8 @@ namespace rheoband::cli {
 
 namespace {
 struct CompareCommand {
-  std::string predict, band, out = "out/compare";
+  std::string predict, out = "out/compare";
+  std::vector<std::string> bands;
 };
 
 std::string summaryPath(const std::string& dir) {
@@ -24,14 +30,23 @@ void registerCompare(CLI::App& app) {
   auto cmd = std::make_shared<CompareCommand>();
   auto* sub = app.add_subcommand("compare", "prediction (pipeline's predict/) against large runs (band/)");
   sub->add_option("--predict", cmd->predict, "directory (or summary.json) of a prediction")->required();
-  sub->add_option("--band", cmd->band, "directory (or summary.json) of `rheoband band`")->required();
+  sub->add_option("--band", cmd->bands,
+                  "directory (or summary.json) of `rheoband band`; repeat for more seeds")
+      ->required();
   sub->add_option("--out", cmd->out, "output directory")->capture_default_str();
   sub->callback([cmd]() {
     const coupling::Json prediction = coupling::readJsonFile(summaryPath(cmd->predict));
-    const coupling::Json band = coupling::readJsonFile(summaryPath(cmd->band));
-    if (!prediction.contains("predictions") || !band.contains("points")) {
-      throw std::invalid_argument(
-          "compare: --predict needs a summary with `predictions` and --band one with `points`");
+    if (!prediction.contains("predictions")) {
+      throw std::invalid_argument("compare: --predict needs a summary with `predictions`");
+    }
+    coupling::Json band = {{"points", coupling::Json::array()}};
+    for (const std::string& dir : cmd->bands) {
+      const coupling::Json one = coupling::readJsonFile(summaryPath(dir));
+      if (!one.contains("points") || !one["points"].is_array()) {
+        throw std::invalid_argument(
+            fmt::format("compare: --band {} needs a summary with a list `points`", dir));
+      }
+      for (const auto& point : one["points"]) band["points"].push_back(point);
     }
     const coupling::Json rows = coupling::compareRuns(prediction, band);
     if (rows.empty()) throw std::invalid_argument("compare: no rate is in both summaries");

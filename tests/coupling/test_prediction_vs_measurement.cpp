@@ -51,3 +51,62 @@ TEST(PredictionVsMeasurement, BandAnalysisOfAContinuumProfileRecoversThePredicti
   EXPECT_NEAR(rows[0]["fraction_difference"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(rows[0]["predicted_stress"]["mean"].get<double>(), 1.0, 1e-10);  // Sigma*
 }
+
+// combineSeeds: the seeds' mean, with the larger of the seed-to-seed standard error and the
+// combined run errors; values without a mean are left out.
+TEST(PredictionVsMeasurement, SeedsCombineToTheirMeanWithTheLargerError) {
+  using coupling::meanSem;
+  const auto scattered = coupling::combineSeeds(
+      {meanSem(0.1, 0.01), meanSem(0.2, 0.01), meanSem(0.3, 0.01), meanSem(NAN, NAN)});
+  EXPECT_DOUBLE_EQ(scattered["mean"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(scattered["sem"].get<double>(), 0.1 / std::sqrt(3.0));  // sd 0.1 over sqrt 3
+  const auto noisy = coupling::combineSeeds({meanSem(1.0, 1.0), meanSem(1.0, 1.0)});
+  EXPECT_DOUBLE_EQ(noisy["mean"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(noisy["sem"].get<double>(), std::sqrt(2.0) / 2.0);  // no scatter: run errors
+  const auto single = coupling::combineSeeds({meanSem(0.4, 0.03)});
+  EXPECT_DOUBLE_EQ(single["sem"].get<double>(), 0.03);
+  EXPECT_TRUE(coupling::combineSeeds({meanSem(NAN, NAN)})["mean"].is_null());
+}
+
+// Several seeds per rate (band.seeds): compare averages each rate's seeds, in the order band
+// writes them (seed by seed); a rate where one seed does not band has no measured fraction.
+TEST(PredictionVsMeasurement, CompareAveragesTheSeedsOfEachRate) {
+  using coupling::meanSem;
+  coupling::Json prediction = {{"predictions", coupling::Json::array()}};
+  for (double rate : {5e-4, 1e-3}) {
+    prediction["predictions"].push_back({{"rate", rate},
+                                         {"banded", true},
+                                         {"fraction_high", meanSem(0.2, 0.02)},
+                                         {"selected_stress", meanSem(9e-4, 1e-5)},
+                                         {"interface_width", meanSem(5.0, 0.5)}});
+  }
+  auto point = [](double rate, double fraction, bool banded, double stress) {
+    const coupling::Json measure = {{"banded", banded},
+                                    {"fraction_high", meanSem(fraction, 0.01)},
+                                    {"interface_width", meanSem(4.0, 0.1)}};
+    return coupling::Json{{"rate", rate},
+                          {"stress_xy", meanSem(stress, 1e-6)},
+                          {"band", measure},
+                          {"band_threshold", measure}};
+  };
+  coupling::Json band = {{"points",
+                          {point(5e-4, 0.16, true, 8.8e-4), point(1e-3, 0.38, true, 9.5e-4),
+                           point(5e-4, 0.12, true, 8.4e-4), point(1e-3, 0.39, false, 9.4e-4),
+                           point(5e-4, 0.32, true, 9.0e-4), point(1e-3, 0.26, true, 9.6e-4)}}};
+  const auto rows = coupling::compareRuns(prediction, band);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["seeds"].get<int>(), 3);
+  EXPECT_TRUE(rows[0]["measured_banded"].get<bool>());
+  EXPECT_NEAR(rows[0]["measured_fraction_threshold"]["mean"].get<double>(), 0.2, 1e-15);
+  const double sd = std::sqrt((0.04 * 0.04 + 0.08 * 0.08 + 0.12 * 0.12) / 2.0);
+  EXPECT_NEAR(rows[0]["measured_fraction_threshold"]["sem"].get<double>(), sd / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(rows[0]["fraction_difference_threshold"].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(rows[0]["measured_stress"]["mean"].get<double>(), 8.7333333333333333e-4, 1e-18);
+  EXPECT_EQ(rows[0]["measured_fraction_threshold_per_seed"].size(), 3u);
+  // rate 1e-3: the second seed does not band
+  EXPECT_FALSE(rows[1]["measured_banded"].get<bool>());
+  EXPECT_EQ(rows[1]["measured_banded_seeds"].get<int>(), 2);
+  EXPECT_TRUE(rows[1]["measured_fraction"]["mean"].is_null());
+  EXPECT_TRUE(rows[1]["fraction_difference"].is_null());
+  EXPECT_TRUE(rows[1]["measured_fraction_threshold_per_seed"][1].is_null());
+}
