@@ -27,16 +27,16 @@ struct DriftParams {
 // Particles [begin, end); with kPendingKick the deferred closing kick of the last step first
 // (the same operations as applying it then). Accumulates the blow-up flag and the largest
 // squared displacement since the list build.
+// (the loops take the arrays as restrict parameters: they never overlap)
+#define RHEOBAND_DRIFT_ARRAYS                                                                 \
+  double *__restrict records, const double *__restrict force, double *__restrict ux,          \
+      double *__restrict uy, const double *__restrict refX, const double *__restrict refY, \
+      double *__restrict cellShift
+#define RHEOBAND_DRIFT_ARGS(a) a.records, a.force, a.unwrapX, a.unwrapY, a.refX, a.refY, a.cellShift
+
 template <bool kPendingKick>
-void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, std::size_t end,
-                int& escapedOut, double& maxD2Out) {
-  double* __restrict records = a.records;
-  const double* __restrict force = a.force;
-  double* __restrict ux = a.unwrapX;
-  double* __restrict uy = a.unwrapY;
-  const double* __restrict refX = a.refX;
-  const double* __restrict refY = a.refY;
-  double* __restrict cellShift = a.cellShift;
+void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, std::size_t end,
+               int& escapedOut, double& maxD2Out) {
   const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
   const double invLength = p.invLength, jumpDt = p.jumpDt;
   int escaped = 0;
@@ -81,17 +81,16 @@ void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, s
   maxD2Out = std::max(maxD2Out, maxD2);
 }
 
+template <bool kPendingKick>
+void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, std::size_t end,
+                int& escapedOut, double& maxD2Out) {
+  driftLoop<kPendingKick>(RHEOBAND_DRIFT_ARGS(a), p, begin, end, escapedOut, maxD2Out);
+}
+
 #if defined(__AVX512F__)
 template <bool kPendingKick>
-void driftRangeSimd(const DriftArrays& a, const DriftParams& p, std::size_t begin,
-                    std::size_t end, int& escapedOut, double& maxD2Out) {
-  double* __restrict records = a.records;
-  const double* __restrict force = a.force;
-  double* __restrict ux = a.unwrapX;
-  double* __restrict uy = a.unwrapY;
-  const double* __restrict refX = a.refX;
-  const double* __restrict refY = a.refY;
-  double* __restrict cellShift = a.cellShift;
+void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin,
+                   std::size_t end, int& escapedOut, double& maxD2Out) {
   const __m512d dt = _mm512_set1_pd(p.dt), half = _mm512_set1_pd(p.half);
   const __m512d length = _mm512_set1_pd(p.length), offset = _mm512_set1_pd(p.offset);
   const __m512d jump = _mm512_set1_pd(p.jump), invLength = _mm512_set1_pd(p.invLength);
@@ -172,7 +171,14 @@ void driftRangeSimd(const DriftArrays& a, const DriftParams& p, std::size_t begi
   }
   escapedOut |= static_cast<int>(escaped != 0);
   maxD2Out = std::max(maxD2Out, _mm512_reduce_max_pd(maxD2));
-  driftRange<kPendingKick>(a, p, i, end, escapedOut, maxD2Out);
+  driftLoop<kPendingKick>(records, force, ux, uy, refX, refY, cellShift, p, i, end, escapedOut,
+                          maxD2Out);
+}
+
+template <bool kPendingKick>
+void driftRangeSimd(const DriftArrays& a, const DriftParams& p, std::size_t begin,
+                    std::size_t end, int& escapedOut, double& maxD2Out) {
+  driftLoopSimd<kPendingKick>(RHEOBAND_DRIFT_ARGS(a), p, begin, end, escapedOut, maxD2Out);
 }
 #endif
 
@@ -188,3 +194,6 @@ void driftRangeFastest(const DriftArrays& a, const DriftParams& p, std::size_t b
 }
 
 }  // namespace rheoband::particle
+
+#undef RHEOBAND_DRIFT_ARRAYS
+#undef RHEOBAND_DRIFT_ARGS
