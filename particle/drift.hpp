@@ -1,6 +1,7 @@
 #pragma once
 // The drift of velocity Verlet on the packed records: first half kick, drift, Lees-Edwards remap,
-// the unwrapped and cell-frame bookkeeping and the displacement since the list build. driftRange
+// the unwrapped coordinates and the displacement since the list build less the affine one (the
+// D of the rebuild rule, neighbor_list.hpp). driftRange
 // is the reference; driftRangeSimd (AVX-512) does the same operations in the same order on eight
 // particles at a time, reading and writing eight records with whole-vector loads and stores
 // (the compiler's own vectorization of driftRange stores them element by element).
@@ -17,28 +18,28 @@ struct DriftArrays {
   double* records;      // (x, y, vx, vy) per particle
   const double* force;  // (fx, fy) per particle
   double *unwrapX, *unwrapY;
-  const double *refX, *refY;  // the list's reference positions
-  double* cellShift;
+  const double *refX, *refY;  // the list's reference positions (unwrapped)
 };
 struct DriftParams {
   double dt, half, length, offset, jump, invLength, jumpDt;
+  double strain;  // since the list build, after this step
 };
 
 // Particles [begin, end); with kPendingKick the deferred closing kick of the last step first
 // (the same operations as applying it then). Accumulates the blow-up flag and the largest
 // squared displacement since the list build.
 // (the loops take the arrays as restrict parameters: they never overlap)
-#define RHEOBAND_DRIFT_ARRAYS                                                                 \
-  double *__restrict records, const double *__restrict force, double *__restrict ux,          \
-      double *__restrict uy, const double *__restrict refX, const double *__restrict refY, \
-      double *__restrict cellShift
-#define RHEOBAND_DRIFT_ARGS(a) a.records, a.force, a.unwrapX, a.unwrapY, a.refX, a.refY, a.cellShift
+#define RHEOBAND_DRIFT_ARRAYS                                                         \
+  double *__restrict records, const double *__restrict force, double *__restrict ux,  \
+      double *__restrict uy, const double *__restrict refX, const double *__restrict refY
+#define RHEOBAND_DRIFT_ARGS(a) a.records, a.force, a.unwrapX, a.unwrapY, a.refX, a.refY
 
 template <bool kPendingKick>
 void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, std::size_t end,
                int& escapedOut, double& maxD2Out) {
   const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
   const double invLength = p.invLength, jumpDt = p.jumpDt;
+  const double strain = p.strain, halfLength = 0.5 * p.length;
   int escaped = 0;
   double maxD2 = 0.0;
 #pragma omp simd reduction(| : escaped) reduction(max : maxD2)
@@ -68,13 +69,13 @@ void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, s
     x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
     // a particle that left the cell anyway (or became NaN) is a blow-up, reported by the caller
     escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-    cellShift[i] += x0 - x;
     ux[i] += (x0 - x) + images * jumpDt;
     records[4 * i] = x;
     records[4 * i + 1] = y;
     records[4 * i + 2] = vxHalf - crossed * jump;
     records[4 * i + 3] = vyHalf;
-    const double dx = x + cellShift[i] - refX[i], dy = y + uy[i] - refY[i];
+    const double dx = x + ux[i] - refX[i] - strain * (refY[i] - halfLength);
+    const double dy = y + uy[i] - refY[i];
     maxD2 = std::max(maxD2, dx * dx + dy * dy);
   }
   escapedOut |= escaped;
@@ -94,7 +95,8 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
   const __m512d dt = _mm512_set1_pd(p.dt), half = _mm512_set1_pd(p.half);
   const __m512d length = _mm512_set1_pd(p.length), offset = _mm512_set1_pd(p.offset);
   const __m512d jump = _mm512_set1_pd(p.jump), invLength = _mm512_set1_pd(p.invLength);
-  const __m512d jumpDt = _mm512_set1_pd(p.jumpDt);
+  const __m512d jumpDt = _mm512_set1_pd(p.jumpDt), strain = _mm512_set1_pd(p.strain);
+  const __m512d halfLength = _mm512_set1_pd(0.5 * p.length);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   // (records of particles 0-1, 2-3, 4-5, 6-7) <-> (x, y, vx, vy of the eight), via unpack
   const __m512i pickLow = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);   // x (or y) of 0..7
@@ -149,10 +151,9 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
         _mm512_cmp_pd_mask(x, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x, length, _CMP_LT_OQ);
     escaped |= static_cast<__mmask8>(~inside);
     const __m512d moved = _mm512_sub_pd(x0, x);
-    const __m512d shift = _mm512_add_pd(_mm512_loadu_pd(cellShift + i), moved);
-    _mm512_storeu_pd(cellShift + i, shift);
-    _mm512_storeu_pd(ux + i, _mm512_add_pd(_mm512_loadu_pd(ux + i),
-                                           _mm512_add_pd(moved, _mm512_mul_pd(images, jumpDt))));
+    const __m512d uxi = _mm512_add_pd(_mm512_loadu_pd(ux + i),
+                                      _mm512_add_pd(moved, _mm512_mul_pd(images, jumpDt)));
+    _mm512_storeu_pd(ux + i, uxi);
     _mm512_storeu_pd(uy + i, uyi);
     const __m512d vxOut = _mm512_sub_pd(vxHalf, _mm512_mul_pd(crossed, jump));
     // back to records: (x, vx) and (y, vy) interleaved as after the unpacks, then unpacked
@@ -164,15 +165,17 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
     _mm512_storeu_pd(rec + 8, _mm512_unpackhi_pd(xl, yl));
     _mm512_storeu_pd(rec + 16, _mm512_unpacklo_pd(xh, yh));
     _mm512_storeu_pd(rec + 24, _mm512_unpackhi_pd(xh, yh));
-    const __m512d dx = _mm512_sub_pd(_mm512_add_pd(x, shift), _mm512_loadu_pd(refX + i));
-    const __m512d dy = _mm512_sub_pd(_mm512_add_pd(y, uyi), _mm512_loadu_pd(refY + i));
+    const __m512d refYi = _mm512_loadu_pd(refY + i);
+    const __m512d dx = _mm512_sub_pd(
+        _mm512_sub_pd(_mm512_add_pd(x, uxi), _mm512_loadu_pd(refX + i)),
+        _mm512_mul_pd(strain, _mm512_sub_pd(refYi, halfLength)));
+    const __m512d dy = _mm512_sub_pd(_mm512_add_pd(y, uyi), refYi);
     // (a NaN d2 comes with the escape flag: the caller stops the run whatever the maximum)
     maxD2 = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), maxD2);
   }
   escapedOut |= static_cast<int>(escaped != 0);
   maxD2Out = std::max(maxD2Out, _mm512_reduce_max_pd(maxD2));
-  driftLoop<kPendingKick>(records, force, ux, uy, refX, refY, cellShift, p, i, end, escapedOut,
-                          maxD2Out);
+  driftLoop<kPendingKick>(records, force, ux, uy, refX, refY, p, i, end, escapedOut, maxD2Out);
 }
 
 template <bool kPendingKick>

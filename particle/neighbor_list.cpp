@@ -17,10 +17,11 @@ double maxDiameter(const ParticleState& s) {
 bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const {
   if (!valid_ || refX_.size() != s.size()) return true;
   const std::size_t n = s.size();
+  const double strain = strainSinceBuild(box), halfLength = 0.5 * box.length();
   double maxD2 = 0.0;
 #pragma omp parallel for reduction(max : maxD2) schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = s.x[i] + shiftX_[i] - refX_[i];
+    const double dx = s.x[i] + s.unwrapX[i] - refX_[i] - strain * (refY_[i] - halfLength);
     const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
     maxD2 = std::max(maxD2, dx * dx + dy * dy);
   }
@@ -28,8 +29,14 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
 }
 
 bool NeighborList::needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const {
-  return !valid_ || 2.0 * std::sqrt(maxDisplacement2) >= skin_ ||
-         std::abs(box.offset() - refOffset_) >= offsetSlack_;
+  // (the margin covers the round-off of the unwrapped coordinates)
+  return !valid_ ||
+         2.0 * std::sqrt(maxDisplacement2) + std::abs(strainSinceBuild(box)) * listRadius_ + 1e-9 >=
+             skin_;
+}
+
+double NeighborList::strainSinceBuild(const LeesEdwardsBox& box) const {
+  return (box.offset() - refOffset_) / box.length();
 }
 
 void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box) {
@@ -43,20 +50,7 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   if (cellsX_ < 3 || cellsY_ < 3) {  // small box: one cell, all pairs
     cellsX_ = cellsY_ = 1;
   }
-  // Pairs of the two edge rows of cells (the only ones whose minimum image can cross the y
-  // boundary before the next build) are kept up to an extra x distance: the image offset may
-  // move by that much before a rebuild. One more cell column in x covers one cell width.
-  const double cellWidth = length / cellsX_;
-  if (cellsX_ == 1) {
-    edgeReachX_ = 0;
-    offsetSlack_ = rList;  // every pair is tested anyway
-  } else if (cellsX_ >= 5) {
-    edgeReachX_ = 2;
-    offsetSlack_ = cellWidth;
-  } else {
-    edgeReachX_ = 1;
-    offsetSlack_ = cellWidth - rList * std::sqrt(1.25);
-  }
+  listRadius_ = rList;
   const double tilt = box.wrappedOffset() / length;
   const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
@@ -115,10 +109,9 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   buildPairs(s, box);
   refX_.resize(n);
   refY_.resize(n);
-  shiftX_.assign(n, 0.0);
 #pragma omp parallel for schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
-    refX_[i] = s.x[i];
+    refX_[i] = s.x[i] + s.unwrapX[i];
     refY_[i] = s.y[i] + s.unwrapY[i];
   }
   refOffset_ = box.offset();
@@ -127,10 +120,9 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
 }
 
 namespace {
-// A contiguous range of candidates [begin, end) of the cell order, and the x slack of its test.
+// A contiguous range of candidates [begin, end) of the cell order.
 struct CandidateRange {
   int begin, end;
-  double slack;
 };
 }  // namespace
 
@@ -157,28 +149,24 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
         const int cell = cellOf_[i];
         const int cx = cell % cellsX_, cy = cell / cellsX_;
         const int reach = (cellsX_ == 1) ? 0 : 1;
-        const bool edgeI = isEdgeRow(cy);
-        const int reachX = edgeI ? edgeReachX_ : reach;
-        // Candidates of a cell row [cx - reachX, cx + reachX] are contiguous in the cell order
+        // Candidates of a cell row [cx - reach, cx + reach] are contiguous in the cell order
         // unless the columns wrap around x.
         std::array<CandidateRange, 6> ranges{};
         std::size_t rangeCount = 0, candidates = 0;
-        auto add = [&](int from, int to, double slack) {
-          ranges[rangeCount++] = {from, to, slack};
+        auto add = [&](int from, int to) {
+          ranges[rangeCount++] = {from, to};
           candidates += static_cast<std::size_t>(to - from);
         };
         for (int oy = -reach; oy <= reach; ++oy) {
           // Across the y boundary the sheared frame is periodic with no extra shift.
           const int ny = (cy + oy + cellsY_) % cellsY_;
-          // pairs within the edge rows: the image offset may move by offsetSlack_ in x
-          const double slack = edgeI && isEdgeRow(ny) ? offsetSlack_ : 0.0;
-          const int row = ny * cellsX_, lo = cx - reachX, hi = cx + reachX;
+          const int row = ny * cellsX_, lo = cx - reach, hi = cx + reach;
           if (lo >= 0 && hi < cellsX_) {
-            add(cellStart_[row + lo], cellStart_[row + hi + 1], slack);
+            add(cellStart_[row + lo], cellStart_[row + hi + 1]);
           } else {  // wraps: the columns from lo (mod cellsX) to the end, then from 0 to hi
             const int a = (lo + cellsX_) % cellsX_, b = (hi + cellsX_) % cellsX_;
-            add(cellStart_[row + a], cellStart_[row + cellsX_], slack);
-            add(cellStart_[row], cellStart_[row + b + 1], slack);
+            add(cellStart_[row + a], cellStart_[row + cellsX_]);
+            add(cellStart_[row], cellStart_[row + b + 1]);
           }
         }
         if (kept.size() < candidates + 8) kept.resize(candidates + 8);
@@ -190,10 +178,9 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
         const MinimumImageSimd image(box);
         const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vdi = _mm512_set1_pd(di);
         const __m512d vcut = _mm512_set1_pd(cutoffFactor_), vskin = _mm512_set1_pd(skin_);
-        const __m512d halfOne = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+        const __m512d halfOne = _mm512_set1_pd(0.5);
         const __m256i self = _mm256_set1_epi32(static_cast<std::int32_t>(i));
         for (std::size_t r = 0; r < rangeCount; ++r) {
-          const __m512d vslack = _mm512_set1_pd(ranges[r].slack);
           for (int k = ranges[r].begin; k < ranges[r].end; k += 8) {
             const auto lanes = static_cast<unsigned>(std::min(8, ranges[r].end - k));
             const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
@@ -205,9 +192,8 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
                 _mm512_mul_pd(_mm512_mul_pd(halfOne, _mm512_add_pd(vdi, _mm512_maskz_loadu_pd(active, candD + k))),
                               vcut),
                 vskin);
-            const __m512d ax = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_abs_pd(dx), vslack));
             const __mmask8 near = _mm512_cmp_pd_mask(
-                _mm512_add_pd(_mm512_mul_pd(ax, ax), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(rl, rl),
+                _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(rl, rl),
                 _CMP_LT_OQ);
             const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
             _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
@@ -221,8 +207,8 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
             const std::int32_t j = candIndex[k];
             const auto mi = box.minimumImage(xi - candX[k], yi - candY[k]);
             const double rl = 0.5 * (di + candD[k]) * cutoffFactor_ + skin_;
-            const double dx = std::max(0.0, std::abs(mi.dx) - ranges[r].slack);
-            const bool keep = (static_cast<std::size_t>(j) > i) & (dx * dx + mi.dy * mi.dy < rl * rl);
+            const bool keep =
+                (static_cast<std::size_t>(j) > i) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
             out[found] = j;
             found += keep ? 1 : 0;
           }
@@ -280,7 +266,7 @@ std::size_t NeighborList::memoryBytes() const {
          (scratch_.capacity() + counts_.capacity() + pairFirst_.capacity() +
           pairSecond_.capacity() + cellOf_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
-         (refX_.capacity() + refY_.capacity() + shiftX_.capacity() + pairDiameter_.capacity() +
+         (refX_.capacity() + refY_.capacity() + pairDiameter_.capacity() +
           cellX_.capacity() + cellY_.capacity() + cellD_.capacity()) *
              sizeof(double) +
          pairCode_.capacity() * sizeof(std::uint8_t);

@@ -7,13 +7,15 @@
 // the step (Simulation reorders at fixed steps), runs, restarts and thread counts agree bit for
 // bit.
 //
-// Rebuild rule: a pair missing from the list was farther than r_cut + skin at the build; since
-// then its separation shrank by at most 2 * max displacement, plus, for pairs whose minimum
-// image crosses the y boundary, the change of the image offset. Those pairs can only lie in the
-// two edge rows of cells, where the list keeps pairs up to an extra x distance (the offset
-// slack, one cell width). The list is rebuilt when 2 * max displacement reaches the skin or the
-// offset has moved by the slack: in a large sheared box (offset speed rate * L) the offset no
-// longer forces a rebuild every skin / (rate L dt) steps.
+// Rebuild rule, in the frame that moves with the imposed flow. Let Gamma be the strain since the
+// build (the image offset moved by Gamma L) and D_i a particle's displacement since the build,
+// less the affine one: D_i = (dU_i - Gamma (Y_i(0) - L/2), dY_i) in the unwrapped coordinates of
+// the sheared plane (U = x + unwrapX, Y = y + unwrapY). Then every pair's minimum-image separation
+// changed by exactly D_i - D_j + Gamma y_ij(0) x, across the y boundary too. A pair missing from
+// the list was farther than r_list = r_cut + skin at the build, so it cannot be inside the cutoff
+// while 2 max|D| + |Gamma| r_list < skin. Streaming along the flow is no displacement: in a large
+// sheared box the list is not rebuilt every skin / (rate L dt) steps as it would be if the
+// displacements were measured in the cell.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -30,18 +32,16 @@ class NeighborList {
   NeighborList(double cutoffFactor, double skin) : cutoffFactor_(cutoffFactor), skin_(skin) {}
 
   bool needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const;
-  // The same rule, given the largest squared displacement since the build (the integrator
-  // measures it while it moves the particles, saving a pass).
+  // The same rule, given the largest |D|^2 (the integrator measures it while it moves the
+  // particles, saving a pass).
   bool needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const;
-  // Displacements since the build are measured in the cell frame: x + cellShiftX - referenceX
-  // and y + unwrapY - referenceY, where cellShiftX (zeroed at each build, kept up to date by the
-  // integrator) undoes the x wraps and Lees-Edwards shifts of the remap. This is not the
-  // unwrapped x of the sheared plane (state.unwrapX), which also carries the velocity jump of a
-  // particle that crossed: that would count streaming as displacement. Null before a build.
+  // The reference positions of the last build in the unwrapped coordinates (x + unwrapX,
+  // y + unwrapY), for the integrator's measure of D; null before a build.
   const double* referenceX() const { return valid_ ? refX_.data() : nullptr; }
   const double* referenceY() const { return valid_ ? refY_.data() : nullptr; }
-  double* cellShiftX() { return valid_ ? shiftX_.data() : nullptr; }
   std::size_t referenceSize() const { return refX_.size(); }
+  // Gamma of the rebuild rule: the strain by which the box moved since the build.
+  double strainSinceBuild(const LeesEdwardsBox& box) const;
   // Builds the list; reorders the particle arrays by cell first when `reorder` is true.
   void build(ParticleState& s, const LeesEdwardsBox& box, bool reorder);
 
@@ -60,8 +60,7 @@ class NeighborList {
   const double* pairCodeDiameters() const { return codeDiameter_.data(); }
   std::int32_t maxPairsPerParticle() const { return maxPairs_; }
   long long builds() const { return builds_; }
-  // x distance by which the image offset may move before a rebuild (see the rebuild rule)
-  double offsetSlack() const { return offsetSlack_; }
+  double listRadius() const { return listRadius_; }  // r_list of the largest pair
   std::size_t memoryBytes() const;
 
  private:
@@ -80,16 +79,14 @@ class NeighborList {
   std::vector<std::uint8_t> pairCode_;
   std::array<double, 4> codeDiameter_{};
   bool twoSizes_ = false;
-  // reference positions (cell frame) and image offset of the last build
-  std::vector<double> refX_, refY_, shiftX_;
+  // reference positions (unwrapped) and image offset of the last build
+  std::vector<double> refX_, refY_;
   double refOffset_ = 0.0;
+  double listRadius_ = 0.0;
   bool valid_ = false;
   long long builds_ = 0;
   // cells in the sheared frame: s = x - t y (t = wrapped offset / L), wrapped into [0, L)
   int cellsX_ = 0, cellsY_ = 0;
-  int edgeReachX_ = 1;        // cell columns searched in x from an edge row
-  double offsetSlack_ = 0.0;  // extra x distance kept for edge-row pairs
-  bool isEdgeRow(int cy) const { return cy == 0 || cy == cellsY_ - 1; }
   std::vector<std::int32_t> cellOf_, cellStart_, cellParticles_;
   std::vector<double> cellX_, cellY_, cellD_;  // x, y, diameter of cellParticles_[k]
 };

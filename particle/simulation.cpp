@@ -167,15 +167,15 @@ double Simulation::driftAndRemap() {
   double* __restrict uy = s.unwrapY.data();
   // displacement since the last list build, for the rebuild rule (no reference yet: rebuild)
   const bool measure = list_.referenceX() != nullptr && list_.referenceSize() == n;
-  std::vector<double> noReference(measure ? 0 : 2 * n, 0.0);  // before the first build only
+  std::vector<double> noReference(measure ? 0 : n, 0.0);  // before the first build only
   const double* __restrict refX = measure ? list_.referenceX() : noReference.data();
   const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
-  double* __restrict cellShift = measure ? list_.cellShiftX() : noReference.data() + n;
+  const double strainSinceBuild = measure ? list_.strainSinceBuild(box_) : 0.0;
   const double invLength = 1.0 / length, jumpDt = jump * dt;
   double maxD2 = 0.0;
   int escaped = 0;
-  const DriftArrays arrays{records, force, ux, uy, refX, refY, cellShift};
-  const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt};
+  const DriftArrays arrays{records, force, ux, uy, refX, refY};
+  const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt, strainSinceBuild};
   const bool pendingKick = kickPending_;
   const int threads = engineThreads(n);
   ThreadRanges& ranges = pairBuffer_.ranges;  // those of the force pass, balanced there

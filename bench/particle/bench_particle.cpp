@@ -2,7 +2,8 @@
 // (phi = 0.75, u = 2e-4, rate = 1e-4, dt = 0.02, b = 2), for several N and thread counts.
 // Prints one JSON object per line.
 // Usage: bench_particle [N ...] [--threads 1,2] [--work particle-steps] [--warmup steps]
-//                       [--u U] [--skin S]
+//                       [--u U] [--skin S] [--phi PHI] [--rate RATE] [--dt DT] [--damping B]
+// (the last four for other state points, e.g. the default pipeline's large runs)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   std::vector<long long> sizes;
   std::vector<int> threads = {1, 2};
   long long particleSteps = 40'000'000;  // per measurement, spread over the steps
-  double u = 2e-4;
+  double u = 2e-4, phi = 0.75, rate = 1e-4, dt = 0.02, damping = 2.0;
   double skin = IntegratorParams{}.skin;
   long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
   ensureShortOpenMPSpin(argv);  // as the rheoband program
@@ -59,13 +60,22 @@ int main(int argc, char** argv) {
       warmupSteps = std::atoll(argv[++a]);
     } else if (arg == "--skin" && a + 1 < argc) {
       skin = std::atof(argv[++a]);
+    } else if (arg == "--phi" && a + 1 < argc) {
+      phi = std::atof(argv[++a]);
+    } else if (arg == "--rate" && a + 1 < argc) {
+      rate = std::atof(argv[++a]);
+    } else if (arg == "--dt" && a + 1 < argc) {
+      dt = std::atof(argv[++a]);
+    } else if (arg == "--damping" && a + 1 < argc) {
+      damping = std::atof(argv[++a]);
     } else if (!arg.empty() && arg.find_first_not_of("0123456789") == std::string::npos &&
                std::atoll(arg.c_str()) >= 2) {
       sizes.push_back(std::atoll(arg.c_str()));
     } else {
       std::fprintf(stderr,
                    "bench_particle: unknown argument '%s'; usage: bench_particle [N >= 2 ...] "
-                   "[--threads 1,2] [--work particle-steps] [--warmup steps] [--u U] [--skin S]\n",
+                   "[--threads 1,2] [--work particle-steps] [--warmup steps] [--u U] [--skin S] "
+                   "[--phi PHI] [--rate RATE] [--dt DT] [--damping B]\n",
                    arg.c_str());
       return 2;
     }
@@ -74,20 +84,20 @@ int main(int argc, char** argv) {
   for (const long long n : sizes) {
     SystemParams p;
     p.n = n;
-    p.phi = 0.75;
+    p.phi = phi;
     p.u = u;
-    p.damping = 2.0;
+    p.damping = damping;
     p.seed = 1;
     p.relaxSteps = 300;
     IntegratorParams ip;
-    ip.dt = 0.02;
+    ip.dt = dt;
     ip.skin = skin;
     omp_set_num_threads(2);
     const ParticleState start = relaxedState(p, ip);
     const long long steps = std::max(200LL, particleSteps / n);
     for (const int t : threads) {
       omp_set_num_threads(t);
-      Simulation sim(p, ip, 1e-4, start);
+      Simulation sim(p, ip, rate, start);
       sim.setAffineVelocities();
       sim.computeForces(false);
       sim.advance(warmupSteps);

@@ -1,9 +1,11 @@
 // The Verlet list holds every pair within the list radius, compared with all pairs, on sheared
-// boxes at many strains (both sides of the tilt flip).
+// boxes at many strains (both sides of the tilt flip); and while its rebuild rule says it may
+// be kept, every pair inside the cutoff, as the particles move with the flow and off it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "particle/initial_state.hpp"
@@ -11,7 +13,48 @@
 
 using namespace rheoband::particle;
 
-TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheOffsetMovesByTheSlack) {
+namespace {
+
+// Moves every particle with the imposed flow by `strain` (the box too) and then by a random
+// displacement of length below `offFlow`, in the sheared plane (U = x + unwrapX, Y = y +
+// unwrapY), and maps the result back into the cell as the integrator would.
+void moveWithTheFlow(ParticleState& s, LeesEdwardsBox& box, double strain, double offFlow,
+                     unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double length = box.length();
+  box.setStrain(box.strain() + strain);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double uPlane = s.x[i] + s.unwrapX[i], yPlane = s.y[i] + s.unwrapY[i];
+    double ex = unit(rng), ey = unit(rng);
+    const double norm = std::max(1.0, std::sqrt(ex * ex + ey * ey));  // inside the unit disk
+    const double uNew = uPlane + strain * (yPlane - 0.5 * length) + offFlow * ex / norm;
+    const double yNew = yPlane + offFlow * ey / norm;
+    const double image = std::floor(yNew / length);
+    s.y[i] = yNew - image * length;
+    s.unwrapY[i] = image * length;
+    double x = uNew - image * box.offset();
+    x -= std::floor(x / length) * length;
+    s.x[i] = x;
+    s.unwrapX[i] = uNew - x;
+  }
+}
+
+std::set<std::pair<int, int>> listedPairs(const NeighborList& list, const ParticleState& s) {
+  std::set<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t p = list.pairStart(i); p < list.pairStart(i + 1); ++p) {
+      const int j = list.pairSecond()[p];
+      pairs.insert({s.id[i], s.id[j]});
+      pairs.insert({s.id[j], s.id[i]});
+    }
+  }
+  return pairs;
+}
+
+}  // namespace
+
+TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheRuleKeepsIt) {
   SystemParams p;
   p.n = 1500;
   p.phi = 0.8;
@@ -23,8 +66,6 @@ TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheOffsetMovesByTheSlack) {
     box.setStrain(strain);
     NeighborList list(1 + 2 * u, skin);
     list.build(s, box, true);  // also exercises the reordering
-    ASSERT_GT(list.offsetSlack(), 1.0);
-    std::set<std::pair<int, int>> fromList;
     for (std::size_t i = 0; i < s.size(); ++i) {
       // the pairs of i: partners of higher index, sorted
       for (std::size_t pair = list.pairStart(i); pair < list.pairStart(i + 1); ++pair) {
@@ -34,70 +75,79 @@ TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheOffsetMovesByTheSlack) {
         if (pair > list.pairStart(i)) {
           ASSERT_GT(j, list.pairSecond()[pair - 1]);
         }
-        fromList.insert({s.id[i], s.id[j]});
-        fromList.insert({s.id[j], s.id[i]});
       }
     }
-    // every pair within the list radius is listed, and every listed pair is within it after an
-    // x shift of at most the slack
+    const auto fromList = listedPairs(list, s);
+    // exactly the pairs within the list radius are listed
     std::size_t within = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
       for (std::size_t j = 0; j < s.size(); ++j) {
         if (i == j) continue;
         const auto mi = box.minimumImage(s.x[i] - s.x[j], s.y[i] - s.y[j]);
         const double rl = 0.5 * (s.diameter[i] + s.diameter[j]) * (1 + 2 * u) + skin;
-        const bool listed = fromList.count({s.id[i], s.id[j]}) > 0;
-        if (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl) {
-          ++within;
-          EXPECT_TRUE(listed) << "strain " << strain << " pair " << s.id[i] << " " << s.id[j];
-        } else if (listed) {
-          const double dx = std::max(0.0, std::abs(mi.dx) - list.offsetSlack());
-          EXPECT_LT(dx * dx + mi.dy * mi.dy, rl * rl) << "strain " << strain;
-          // only pairs of the edge rows (a row is less than two list radii high)
-          const double edge = 2 * (1.4 * (1 + 2 * u) + skin), length = box.length();
-          EXPECT_TRUE(std::min(s.y[i], length - s.y[i]) < edge && std::min(s.y[j], length - s.y[j]) < edge);
-        }
+        const bool inside = mi.dx * mi.dx + mi.dy * mi.dy < rl * rl;
+        within += inside ? 1 : 0;
+        EXPECT_EQ(fromList.count({s.id[i], s.id[j]}) > 0, inside)
+            << "strain " << strain << " pair " << s.id[i] << " " << s.id[j];
       }
     }
     EXPECT_GT(within, s.size());
-    // the offset moves by up to the slack, the particles stay: the list still holds every pair
-    // within the cutoff (the list radius less the skin) of the new minimum image
-    for (double moved : {-0.99, -0.5, 0.5, 0.99}) {
-      LeesEdwardsBox later(boxLength(p));
-      later.setStrain(strain + moved * list.offsetSlack() / later.length());
-      ASSERT_FALSE(list.needsRebuild(s, later));
+    // with the flow by up to 0.15 (the image offset moves by 0.15 L, many cell widths) and off
+    // it by up to 0.05: while the rule keeps the list, it holds every pair inside the cutoff
+    // of the new minimum image, across the y boundary too
+    for (const double moved : {0.05, -0.08, 0.15}) {
+      const double offFlow = 0.05;
+      ParticleState later = s;
+      LeesEdwardsBox laterBox = box;
+      moveWithTheFlow(later, laterBox, moved, offFlow, 7);
+      const bool keep = 2 * offFlow + std::abs(moved) * list.listRadius() + 1e-9 < skin;
+      ASSERT_EQ(list.needsRebuild(later, laterBox), !keep) << "strain " << strain << " moved " << moved;
+      if (!keep) continue;
+      std::size_t close = 0;
       for (std::size_t i = 0; i < s.size(); ++i) {
         for (std::size_t j = 0; j < s.size(); ++j) {
           if (i == j) continue;
-          const auto mi = later.minimumImage(s.x[i] - s.x[j], s.y[i] - s.y[j]);
-          const double rc = 0.5 * (s.diameter[i] + s.diameter[j]) * (1 + 2 * u);
+          const auto mi = laterBox.minimumImage(later.x[i] - later.x[j], later.y[i] - later.y[j]);
+          const double rc = 0.5 * (later.diameter[i] + later.diameter[j]) * (1 + 2 * u);
           if (mi.dx * mi.dx + mi.dy * mi.dy < rc * rc) {
-            EXPECT_TRUE(fromList.count({s.id[i], s.id[j]}) > 0)
-                << "strain " << strain << " offset moved " << moved << " slack";
+            ++close;
+            EXPECT_TRUE(fromList.count({later.id[i], later.id[j]}) > 0)
+                << "strain " << strain << " moved with the flow " << moved;
           }
         }
       }
+      EXPECT_GT(close, s.size());
     }
   }
 }
 
-TEST(NeighborList, RebuildRuleCoversTheMovingOffsetAndTheDisplacements) {
+// The rule's terms, each at its threshold: the strain of the flow alone (a particle moving with
+// it has not moved), a displacement off the flow, and a box sheared under particles that stay.
+TEST(NeighborList, RebuildRuleCountsDisplacementsOffTheFlowAndTheStrain) {
   SystemParams p;
   p.n = 500;
   p.phi = 0.8;
-  ParticleState s = randomState(p);
-  LeesEdwardsBox box(boxLength(p));
+  const ParticleState start = randomState(p);
+  const LeesEdwardsBox box0(boxLength(p));
+  ParticleState s = start;
   NeighborList list(1.0, 0.3);
-  list.build(s, box, false);
-  EXPECT_FALSE(list.needsRebuild(s, box));
-  const double slack = list.offsetSlack();
-  box.setStrain(0.99 * slack / box.length());
-  EXPECT_FALSE(list.needsRebuild(s, box));
-  box.setStrain(1.01 * slack / box.length());
-  EXPECT_TRUE(list.needsRebuild(s, box));
-  box.setStrain(0.0);
+  list.build(s, LeesEdwardsBox(box0), false);
+  EXPECT_FALSE(list.needsRebuild(s, box0));
+  const double threshold = (0.3 - 1e-9) / list.listRadius();  // |strain| r_list = skin
+  for (const double factor : {0.99, 1.01}) {
+    ParticleState moved = start;
+    LeesEdwardsBox box = box0;
+    moveWithTheFlow(moved, box, -factor * threshold, 0.0, 1);
+    EXPECT_EQ(list.needsRebuild(moved, box), factor > 1) << factor;
+  }
   s.y[7] += 0.149;  // 2 x displacement just below the skin
-  EXPECT_FALSE(list.needsRebuild(s, box));
+  EXPECT_FALSE(list.needsRebuild(s, box0));
   s.y[7] += 0.002;
-  EXPECT_TRUE(list.needsRebuild(s, box));
+  EXPECT_TRUE(list.needsRebuild(s, box0));
+  // particles that stay while the box is sheared by 0.03 have moved against the flow by up to
+  // 0.03 L / 2 (more than the skin here; the strain term alone is 0.03 r_list, a tenth of it)
+  LeesEdwardsBox sheared = box0;
+  sheared.setStrain(0.03);
+  ASSERT_GT(0.03 * 0.5 * box0.length(), 0.3);
+  EXPECT_TRUE(list.needsRebuild(start, sheared));
 }

@@ -89,7 +89,7 @@ namespace {
 // Arrays for a drift of n particles in a box of side 10: positions anywhere in the cell, steps
 // of up to a unit (many particles cross the y and x boundaries), unwrapped y several images away
 struct DriftCase {
-  std::vector<double> records, force, ux, uy, refX, refY, cellShift;
+  std::vector<double> records, force, ux, uy, refX, refY;
   explicit DriftCase(std::size_t n, unsigned seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -104,7 +104,6 @@ struct DriftCase {
       ux.push_back(100.0 * unit(rng));
       refX.push_back(10.0 * unit(rng));
       refY.push_back(uy.back() + records[4 * i + 1] + 0.1 * unit(rng));
-      cellShift.push_back(20.0 * unit(rng) - 10.0);
     }
     records[4 * 5 + 1] = 0.0;   // exactly on the lower edge
     records[4 * 6] = 0.0;  // drifts to -1e-17, and -1e-17 + L rounds to L
@@ -112,15 +111,14 @@ struct DriftCase {
     force[2 * 6] = 0.0;
   }
   DriftArrays arrays() {
-    return {records.data(), force.data(), ux.data(), uy.data(), refX.data(), refY.data(),
-            cellShift.data()};
+    return {records.data(), force.data(), ux.data(), uy.data(), refX.data(), refY.data()};
   }
 };
 
 template <bool kPendingKick>
 void expectSameDrift(DriftCase reference, DriftCase simd, std::size_t begin, std::size_t end,
                      double offset, bool expectEscape) {
-  const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15};
+  const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15, 0.013};
   int escapedA = 0, escapedB = 0;
   double maxA = 0.0, maxB = 0.0;
   driftRange<kPendingKick>(reference.arrays(), p, begin, end, escapedA, maxA);
@@ -128,6 +126,16 @@ void expectSameDrift(DriftCase reference, DriftCase simd, std::size_t begin, std
   EXPECT_EQ(escapedA, expectEscape ? 1 : 0);
   EXPECT_EQ(escapedA, escapedB);
   EXPECT_TRUE(sameBits(maxA, maxB)) << maxA << " " << maxB;
+  if (!expectEscape) {  // the largest |D|^2 of the rebuild rule (NeighborList::needsRebuild)
+    double maxD2 = 0.0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double x = reference.records[4 * i], y = reference.records[4 * i + 1];
+      const double dx = x + reference.ux[i] - reference.refX[i] - p.strain * (reference.refY[i] - 5.0);
+      const double dy = y + reference.uy[i] - reference.refY[i];
+      maxD2 = std::max(maxD2, dx * dx + dy * dy);
+    }
+    EXPECT_EQ(maxD2, maxA);
+  }
   auto same = [](const std::vector<double>& a, const std::vector<double>& b, const char* name) {
     for (std::size_t k = 0; k < a.size(); ++k)
       ASSERT_TRUE(sameBits(a[k], b[k]) || (std::isnan(a[k]) && std::isnan(b[k])))
@@ -136,13 +144,12 @@ void expectSameDrift(DriftCase reference, DriftCase simd, std::size_t begin, std
   same(reference.records, simd.records, "records");
   same(reference.ux, simd.ux, "unwrapX");
   same(reference.uy, simd.uy, "unwrapY");
-  same(reference.cellShift, simd.cellShift, "cellShift");
 }
 
 }  // namespace
 
 // The AVX-512 drift against the reference loop: positions, velocities (with the pending kick
-// and the velocity jump across y), unwrapped and cell-frame coordinates, the largest
+// and the velocity jump across y), unwrapped coordinates, the largest
 // displacement and the blow-up flag, bit for bit; ranges that start and end inside a vector.
 TEST(DriftSimd, GivesTheReferenceBits) {
 #if defined(__AVX512F__)
