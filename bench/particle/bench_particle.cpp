@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -43,9 +44,16 @@ int main(int argc, char** argv) {
   double skin = IntegratorParams{}.skin;
   long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
   ensureShortOpenMPSpin(argv);  // as the rheoband program
+  const std::pair<std::string, double*> realOptions[] = {{"--u", &u},     {"--skin", &skin},
+                                                         {"--phi", &phi}, {"--rate", &rate},
+                                                         {"--dt", &dt},   {"--damping", &damping}};
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--threads" && a + 1 < argc) {
+    double* real = nullptr;
+    for (const auto& [name, value] : realOptions) real = arg == name ? value : real;
+    if (real != nullptr && a + 1 < argc) {
+      *real = std::atof(argv[++a]);
+    } else if (arg == "--threads" && a + 1 < argc) {
       threads.clear();
       for (const char* p = argv[++a]; *p != '\0';) {
         threads.push_back(std::atoi(p));
@@ -54,20 +62,8 @@ int main(int argc, char** argv) {
       }
     } else if (arg == "--work" && a + 1 < argc) {
       particleSteps = std::atoll(argv[++a]);
-    } else if (arg == "--u" && a + 1 < argc) {
-      u = std::atof(argv[++a]);
     } else if (arg == "--warmup" && a + 1 < argc) {
       warmupSteps = std::atoll(argv[++a]);
-    } else if (arg == "--skin" && a + 1 < argc) {
-      skin = std::atof(argv[++a]);
-    } else if (arg == "--phi" && a + 1 < argc) {
-      phi = std::atof(argv[++a]);
-    } else if (arg == "--rate" && a + 1 < argc) {
-      rate = std::atof(argv[++a]);
-    } else if (arg == "--dt" && a + 1 < argc) {
-      dt = std::atof(argv[++a]);
-    } else if (arg == "--damping" && a + 1 < argc) {
-      damping = std::atof(argv[++a]);
     } else if (!arg.empty() && arg.find_first_not_of("0123456789") == std::string::npos &&
                std::atoll(arg.c_str()) >= 2) {
       sizes.push_back(std::atoll(arg.c_str()));
