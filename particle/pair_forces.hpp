@@ -140,11 +140,11 @@ struct ThreadRanges {
       speed[t] = static_cast<double>(end(t) - begin(t)) / time(t);
       total += speed[t];
     }
-    const double floor = 0.25 * static_cast<double>(n) / static_cast<double>(count);
+    const double minimumShare = 0.25 * static_cast<double>(n) / static_cast<double>(count);
     double edge = 0.0;
     for (std::size_t t = 0; t + 1 < count; ++t) {
       const double present = static_cast<double>(end(t) - begin(t));
-      const double share = std::max(floor, static_cast<double>(n) * speed[t] / total);
+      const double share = std::max(minimumShare, static_cast<double>(n) * speed[t] / total);
       edge += 0.5 * (present + share);
       const auto rounded = static_cast<std::size_t>(edge / 8.0 + 0.5) * 8;
       const std::size_t low = bounds[t] + 1, high = n - (count - 1 - t);
