@@ -29,9 +29,12 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
 }
 
 bool NeighborList::needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const {
-  // (the margin covers the round-off of the unwrapped coordinates)
+  // The margin covers the round-off of the unwrapped coordinates: x + unwrapX grows with the
+  // strain (to ~1e5 in long runs of large boxes), and each step rounds it by ~1e-11 there.
+  constexpr double kMargin = 1e-6;
   return !valid_ ||
-         2.0 * std::sqrt(maxDisplacement2) + std::abs(strainSinceBuild(box)) * listRadius_ + 1e-9 >=
+         2.0 * std::sqrt(maxDisplacement2) + std::abs(strainSinceBuild(box)) * listRadius_ +
+                 kMargin >=
              skin_;
 }
 

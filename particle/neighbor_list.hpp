@@ -13,9 +13,9 @@
 // the sheared plane (U = x + unwrapX, Y = y + unwrapY). Then every pair's minimum-image separation
 // changed by exactly D_i - D_j + Gamma y_ij(0) x, across the y boundary too. A pair missing from
 // the list was farther than r_list = r_cut + skin at the build, so it cannot be inside the cutoff
-// while 2 max|D| + |Gamma| r_list < skin. Streaming along the flow is no displacement: in a large
-// sheared box the list is not rebuilt every skin / (rate L dt) steps as it would be if the
-// displacements were measured in the cell.
+// while 2 max|D| + |Gamma| r_list < skin (less a margin of 1e-6 for round-off). Streaming along
+// the flow is no displacement: in a large sheared box the list is not rebuilt every
+// skin / (rate L dt) steps as it would be if the displacements were measured in the cell.
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -100,7 +100,7 @@ TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheRuleKeepsIt) {
       ParticleState later = s;
       LeesEdwardsBox laterBox = box;
       moveWithTheFlow(later, laterBox, moved, offFlow, 7);
-      const bool keep = 2 * offFlow + std::abs(moved) * list.listRadius() + 1e-9 < skin;
+      const bool keep = 2 * offFlow + std::abs(moved) * list.listRadius() + 1e-6 < skin;
       ASSERT_EQ(list.needsRebuild(later, laterBox), !keep) << "strain " << strain << " moved " << moved;
       if (!keep) continue;
       std::size_t close = 0;
@@ -133,7 +133,7 @@ TEST(NeighborList, RebuildRuleCountsDisplacementsOffTheFlowAndTheStrain) {
   NeighborList list(1.0, 0.3);
   list.build(s, LeesEdwardsBox(box0), false);
   EXPECT_FALSE(list.needsRebuild(s, box0));
-  const double threshold = (0.3 - 1e-9) / list.listRadius();  // |strain| r_list = skin
+  const double threshold = (0.3 - 1e-6) / list.listRadius();  // |strain| r_list + margin = skin
   for (const double factor : {0.99, 1.01}) {
     ParticleState moved = start;
     LeesEdwardsBox box = box0;
