@@ -79,4 +79,27 @@ status=$?
 set -e
 [ "$status" -eq 2 ] || { echo "FAIL: fit with one rate exited $status"; cat "$work/err"; exit 1; }
 [ "$(md5sum "$work/p/fit/summary.json")" = "$before" ] || { echo "FAIL: earlier fit overwritten"; exit 1; }
-echo "2 passed, 0 failed"
+# two seeds per rate (band.seeds): the points come seed by seed, the first seed's run is the one
+# a single-seed run makes, band.h5 has a group per run, and compare averages each rate's seeds
+"$rheoband" band "$work/tiny.toml" --set band.seeds=2 --set "band.rates=[4e-3, 8e-3]" \
+  --out "$work/b2" >/dev/null 2>&1
+"$rheoband" compare --predict "$work/p/predict" --band "$work/b2" --out "$work/c2" >/dev/null
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+import h5py
+w = sys.argv[1]
+one = json.load(open(f"{w}/p/band/summary.json"))["points"][0]
+two = json.load(open(f"{w}/b2/summary.json"))
+assert two["seeds_per_rate"] == 2
+assert [(q["rate"], q["seed"]) for q in two["points"]] == [(4e-3, 1), (8e-3, 1), (4e-3, 2), (8e-3, 2)]
+assert two["points"][0]["stress_xy"] == one["stress_xy"]  # seed 1 at 4e-3: the same run
+assert two["points"][2]["stress_xy"] != one["stress_xy"]  # seed 2: another start
+with h5py.File(f"{w}/b2/band.h5") as h:
+    assert [h[f"rate_{k:02d}"]["rate"][0] for k in range(4)] == [4e-3, 8e-3, 4e-3, 8e-3]
+rows = json.load(open(f"{w}/c2/summary.json"))["comparison"]
+assert len(rows) == 1 and rows[0]["rate"] == 4e-3 and rows[0]["seeds"] == 2  # predicted: 4e-3
+s = [two["points"][k]["stress_xy"]["mean"] for k in (0, 2)]
+assert abs(rows[0]["measured_stress"]["mean"] - 0.5 * (s[0] + s[1])) <= 1e-15 * abs(s[0])
+print("band seeds round-trip")
+PY
+echo "3 passed, 0 failed"
