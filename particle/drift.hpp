@@ -1,15 +1,15 @@
 #pragma once
 // The drift of velocity Verlet on the packed records: first half kick, drift, Lees-Edwards remap,
 // the unwrapped coordinates and the displacement since the list build less the affine one (the
-// D of the rebuild rule, neighbor_list.hpp). driftRange
-// is the reference; driftRangeSimd (AVX-512) does the same operations in the same order on eight
-// particles at a time, reading and writing eight records with whole-vector loads and stores
+// D of the rebuild rule, neighbor_list.hpp). driftRange is the reference; driftRangeSimd
+// (AVX-512) does the same operations in the same order on eight particles at a time, reading and writing eight records with whole-vector loads and stores
 // (the compiler's own vectorization of driftRange stores them element by element).
 // tests/particle/test_pair_kernel_simd.cpp compares the two bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 
+#include "particle/neighbor_list.hpp"
 #include "particle/simd.hpp"
 
 namespace rheoband::particle {
@@ -74,9 +74,8 @@ void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, s
     records[4 * i + 1] = y;
     records[4 * i + 2] = vxHalf - crossed * jump;
     records[4 * i + 3] = vyHalf;
-    const double dx = x + ux[i] - refX[i] - strain * (refY[i] - halfLength);
-    const double dy = y + uy[i] - refY[i];
-    maxD2 = std::max(maxD2, dx * dx + dy * dy);
+    maxD2 = std::max(maxD2,
+                     offFlowDisplacement2(x + ux[i], y + uy[i], refX[i], refY[i], strain, halfLength));
   }
   escapedOut |= escaped;
   maxD2Out = std::max(maxD2Out, maxD2);

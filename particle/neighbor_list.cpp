@@ -21,9 +21,8 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
   double maxD2 = 0.0;
 #pragma omp parallel for reduction(max : maxD2) schedule(static) num_threads(engineThreads(n))
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = s.x[i] + s.unwrapX[i] - refX_[i] - strain * (refY_[i] - halfLength);
-    const double dy = s.y[i] + s.unwrapY[i] - refY_[i];
-    maxD2 = std::max(maxD2, dx * dx + dy * dy);
+    maxD2 = std::max(maxD2, offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
+                                                 refX_[i], refY_[i], strain, halfLength));
   }
   return needsRebuild(maxD2, box);
 }

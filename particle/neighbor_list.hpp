@@ -26,6 +26,16 @@
 
 namespace rheoband::particle {
 
+// |D|^2 of the rebuild rule for a particle now at (uPlane, yPlane) = (x + unwrapX, y + unwrapY),
+// at (refX, refY) at the build, after a strain since the build in a box of half height
+// halfLength. One definition for the list's own check and the integrator's drift.
+inline double offFlowDisplacement2(double uPlane, double yPlane, double refX, double refY,
+                                   double strain, double halfLength) {
+  const double dx = uPlane - refX - strain * (refY - halfLength);
+  const double dy = yPlane - refY;
+  return dx * dx + dy * dy;
+}
+
 class NeighborList {
  public:
   // cutoffFactor: the pair cutoff in units of d_ij (1 + 2u); skin in units of length.
