@@ -9,9 +9,10 @@ add_library(rheoband_particle
   checkpoint.cpp
   shear_run.cpp
   progress.cpp
+  thread_team.cpp
 )
 target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX HDF5::HDF5
+target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX Threads::Threads HDF5::HDF5
   PRIVATE rheoband_warnings fmt::fmt)
 # Only the engine's loops (not the observables of this target): GCC 12 warns falsely inside its
 # AVX-512 headers when Eigen code is built so.

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "particle/box_simd.hpp"
+#include "particle/thread_team.hpp"
 
 namespace rheoband::particle {
 
@@ -18,12 +19,18 @@ bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& bo
   if (!valid_ || refX_.size() != s.size()) return true;
   const std::size_t n = s.size();
   const double strain = strainSinceBuild(box), halfLength = 0.5 * box.length();
+  const int threads = engineThreads(n);
+  std::vector<ThreadResult> largest(static_cast<std::size_t>(threads));
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    double maxD2 = 0.0;
+    for (std::size_t i = begin; i < end; ++i) {
+      maxD2 = std::max(maxD2, offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
+                                                   refX_[i], refY_[i], strain, halfLength));
+    }
+    largest[t].value = maxD2;
+  });
   double maxD2 = 0.0;
-#pragma omp parallel for reduction(max : maxD2) schedule(static) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    maxD2 = std::max(maxD2, offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
-                                                 refX_[i], refY_[i], strain, halfLength));
-  }
+  for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
   return needsRebuild(maxD2, box);
 }
 
@@ -55,8 +62,8 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   listRadius_ = rList;
   const double tilt = box.wrappedOffset() / length;
   const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  forEachRange(engineThreads(n), n, [&](std::size_t, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
     double sx = s.x[i] - tilt * s.y[i];
     if (sx < 0) sx += length;
     if (sx >= length) sx -= length;
@@ -66,6 +73,7 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
     const int cy = std::clamp(static_cast<int>(s.y[i] * invCellY), 0, cellsY_ - 1);
     cellOf_[i] = cy * cellsX_ + cx;
   }
+  });
   // counting sort: deterministic, O(N)
   const std::size_t cells = static_cast<std::size_t>(cellsX_) * cellsY_;
   cellStart_.assign(cells + 1, 0);
@@ -90,8 +98,9 @@ void NeighborList::reorderByCell(ParticleState& s) {
   const std::size_t n = s.size();
   auto permute = [&](auto& a) {
     auto copy = a;
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-    for (std::size_t k = 0; k < n; ++k) a[k] = copy[cellParticles_[k]];
+    forEachRange(engineThreads(n), n, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) a[k] = copy[cellParticles_[k]];
+    });
   };
   for (auto* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.unwrapX, &s.unwrapY, &s.diameter}) {
     permute(*a);
@@ -111,11 +120,12 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   buildPairs(s, box);
   refX_.resize(n);
   refY_.resize(n);
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
-    refX_[i] = s.x[i] + s.unwrapX[i];
-    refY_[i] = s.y[i] + s.unwrapY[i];
-  }
+  forEachRange(engineThreads(n), n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      refX_[i] = s.x[i] + s.unwrapX[i];
+      refY_[i] = s.y[i] + s.unwrapY[i];
+    }
+  });
   refOffset_ = box.offset();
   valid_ = true;
   ++builds_;
@@ -138,15 +148,15 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   const double* __restrict candY = cellY_.data();
   const double* __restrict candD = cellD_.data();
   const std::int32_t* __restrict candIndex = cellParticles_.data();
+  const int threads = engineThreads(n);
+  std::vector<ThreadResult> overflowed(static_cast<std::size_t>(threads));
   bool overflow = true;
   while (overflow) {
-    overflow = false;
     scratch_.resize(n * stride_);
-#pragma omp parallel reduction(|| : overflow) num_threads(engineThreads(n))
-    {
+    forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+      bool full = false;  // a row of scratch_ overflowed
       std::vector<std::int32_t> kept;  // this particle's partners, before the copy to scratch_
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = begin; i < end; ++i) {
         const double xi = px[i], yi = py[i], di = pd[i];
         const int cell = cellOf_[i];
         const int cx = cell % cellsX_, cy = cell / cellsX_;
@@ -216,7 +226,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           }
         }
 #endif
-        if (found >= stride_) overflow = true;  // retried with a larger stride
+        if (found >= stride_) full = true;  // retried with a larger stride
         const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
         counts_[i] = count;
         std::int32_t* row = &scratch_[i * stride_];
@@ -229,7 +239,10 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           row[b + 1] = v;
         }
       }
-    }
+      overflowed[t].flag = full ? 1 : 0;
+    });
+    overflow = std::any_of(overflowed.begin(), overflowed.end(),
+                           [](const ThreadResult& r) { return r.flag != 0; });
     if (overflow) stride_ *= 2;
   }
   pairStart_.resize(n + 1);
@@ -248,8 +261,8 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   codeDiameter_ = {0.5 * (small + small), 0.5 * (small + large), 0.5 * (large + small),
                    0.5 * (large + large)};
   pairCode_.assign(pairs + 8, 0);  // 8 spare: the kernel loads whole vectors of codes
-#pragma omp parallel for schedule(static) num_threads(engineThreads(n))
-  for (std::size_t i = 0; i < n; ++i) {
+  forEachRange(threads, n, [&](std::size_t, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
     const std::int32_t* in = &scratch_[i * stride_];
     const std::size_t start = pairStart_[i];
     for (std::int32_t k = 0; k < counts_[i]; ++k) {
@@ -261,6 +274,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           static_cast<std::uint8_t>(2 * (pd[i] == large ? 1 : 0) + (pd[j] == large ? 1 : 0));
     }
   }
+  });
 }
 
 std::size_t NeighborList::memoryBytes() const {

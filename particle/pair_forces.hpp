@@ -15,6 +15,7 @@
 #include "particle/pair_kernel_avx512.hpp"
 #include "particle/potential.hpp"
 #include "particle/state.hpp"
+#include "particle/thread_team.hpp"
 
 namespace rheoband::particle {
 
@@ -116,6 +117,7 @@ struct HaloPair {
 struct ThreadRanges {
   std::vector<std::size_t> bounds;  // thread t owns particles [bounds[t], bounds[t + 1])
   std::vector<double> seconds;      // per thread: its time for its range in the last pass
+  std::vector<double> speeds;       // per thread: particles per second, smoothed over passes
   bool adaptive = true;             // false: keep the bounds as set (tests)
   // Equal ranges when the particle or thread count changed.
   void prepare(std::size_t n, int threads) {
@@ -124,28 +126,30 @@ struct ThreadRanges {
     bounds.resize(count + 1);
     for (std::size_t t = 0; t <= count; ++t) bounds[t] = n * t / count;
     seconds.assign(kStride * count, 0.0);
+    speeds.assign(count, 0.0);
   }
   std::size_t begin(std::size_t t) const { return bounds[t]; }
   std::size_t end(std::size_t t) const { return bounds[t + 1]; }
   double& time(std::size_t t) { return seconds[kStride * t]; }  // one cache line per thread
-  // Half way from the present ranges to those that the measured speeds would make equal in time,
-  // in multiples of 8 particles; every thread keeps at least a quarter of an equal share.
+  // The ranges that the smoothed speeds make equal in time, in multiples of 8 particles; every
+  // thread keeps at least a quarter of an equal share. The speeds are averaged over the last
+  // ~8 passes: one pass's time jitters (interrupts, the other core's load) by more than the
+  // imbalance it would correct, and following it made the threads wait for each other.
   void rebalance() {
     const std::size_t count = bounds.size() - 1, n = bounds.back();
     if (!adaptive || count < 2) return;
-    std::vector<double> speed(count);
+    constexpr double kWeight = 0.125;
     double total = 0.0;
     for (std::size_t t = 0; t < count; ++t) {
       if (!(time(t) > 0.0)) return;
-      speed[t] = static_cast<double>(end(t) - begin(t)) / time(t);
-      total += speed[t];
+      const double measured = static_cast<double>(end(t) - begin(t)) / time(t);
+      speeds[t] = speeds[t] > 0.0 ? speeds[t] + kWeight * (measured - speeds[t]) : measured;
+      total += speeds[t];
     }
     const double minimumShare = 0.25 * static_cast<double>(n) / static_cast<double>(count);
     double edge = 0.0;
     for (std::size_t t = 0; t + 1 < count; ++t) {
-      const double present = static_cast<double>(end(t) - begin(t));
-      const double share = std::max(minimumShare, static_cast<double>(n) * speed[t] / total);
-      edge += 0.5 * (present + share);
+      edge += std::max(minimumShare, static_cast<double>(n) * speeds[t] / total);
       const auto rounded = static_cast<std::size_t>(edge / 8.0 + 0.5) * 8;
       const std::size_t low = bounds[t] + 1, high = n - (count - 1 - t);
       bounds[t + 1] = std::clamp(rounded, std::min(low, high), high);
@@ -159,6 +163,7 @@ struct ThreadRanges {
 
 struct PairBuffer {
   ThreadRanges ranges;
+  std::vector<ThreadResult> results;        // per thread, of the last pass
   std::vector<PairChunk> chunk;             // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
   std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1
@@ -312,11 +317,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   double* records = kPacked ? buffer.records(n) : nullptr;
   double minX = 1.0;
   bool nonFinite = false;
-  // One thread runs the body directly: a parallel region of one costs microseconds per step,
-  // a tenth of a step at N = 1e3. (Its barriers then bind to the one-thread team: no-ops.)
+  // The passes run on the caller's thread team (particle/thread_team.hpp); one thread runs the
+  // body directly, and its barriers are no-ops.
   ThreadRanges& ranges = buffer.ranges;
   ranges.prepare(n, threads);
-  auto body = [&](std::size_t t, std::size_t nt, double& minXOut, bool& nonFiniteOut) {
+  ThreadTeam& team = teamOfThisThread();
+  const auto nt = static_cast<std::size_t>(threads);
+  auto body = [&](std::size_t t) {
+    double& minXOut = buffer.results[t].value;
+    bool nonFiniteOut = false;
     double* __restrict force = forceData;
     const std::int32_t* __restrict second = list.pairSecond();
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
@@ -328,7 +337,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         records[4 * i + 2] = s.vx[i];
         records[4 * i + 3] = s.vy[i];
       }
-#pragma omp barrier
+      team.barrier();
     }
     PairChunk& out = buffer.chunk[t];
     std::vector<HaloPair>& halo = buffer.halo[t];
@@ -397,7 +406,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       i1 = i0;
     }
     if (nt > 1) ranges.time(t) = omp_get_wtime() - started;
-#pragma omp barrier
+    team.barrier();
     // the halos of the earlier threads, nearest first: their pairs have lower first indices
     for (std::size_t u = t; u-- > 0;) {
       for (const HaloPair& h : buffer.halo[u]) {
@@ -432,15 +441,15 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         fy[i] = force[2 * i + 1];
       }
     }
+    buffer.results[t].flag = nonFiniteOut ? 1 : 0;
   };
-  if (threads == 1) {
-    body(0, 1, minX, nonFinite);
-  } else {
-#pragma omp parallel num_threads(threads) reduction(min : minX) reduction(|| : nonFinite)
-    body(static_cast<std::size_t>(omp_get_thread_num()),
-         static_cast<std::size_t>(omp_get_num_threads()), minX, nonFinite);
-    ranges.rebalance();
+  buffer.results.assign(nt, ThreadResult{0, 1.0});
+  team.run(threads, body);
+  for (const ThreadResult& r : buffer.results) {
+    minX = std::min(minX, r.value);
+    nonFinite = nonFinite || r.flag != 0;
   }
+  if (threads > 1) ranges.rebalance();
   PairForceResult result;
   result.nonFinite = nonFinite;
   if (minX >= kBlowUpOverlap) return result;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "particle/drift.hpp"
+#include "particle/thread_team.hpp"
 
 namespace rheoband::particle {
 
@@ -178,21 +179,25 @@ double Simulation::driftAndRemap() {
   const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt, strainSinceBuild};
   const bool pendingKick = kickPending_;
   const int threads = engineThreads(n);
-  ThreadRanges& ranges = pairBuffer_.ranges;  // those of the force pass, balanced there
+  ThreadRanges& ranges = driftRanges_;
   ranges.prepare(n, threads);
-  auto body = [&](std::size_t t, int& escapedOut, double& maxD2Out) {
+  std::vector<ThreadResult>& results = pairBuffer_.results;
+  results.assign(static_cast<std::size_t>(threads), ThreadResult{});
+  teamOfThisThread().run(threads, [&](std::size_t t) {
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
+    const double started = threads > 1 ? omp_get_wtime() : 0.0;
+    ThreadResult& out = results[t];
     if (pendingKick) {
-      driftRangeFastest<true>(arrays, params, begin, end, escapedOut, maxD2Out);
+      driftRangeFastest<true>(arrays, params, begin, end, out.flag, out.value);
     } else {
-      driftRangeFastest<false>(arrays, params, begin, end, escapedOut, maxD2Out);
+      driftRangeFastest<false>(arrays, params, begin, end, out.flag, out.value);
     }
-  };
-  if (threads == 1) {  // no parallel region for one thread (see computePairForces)
-    body(0, escaped, maxD2);
-  } else {
-#pragma omp parallel num_threads(threads) reduction(| : escaped) reduction(max : maxD2)
-    body(static_cast<std::size_t>(omp_get_thread_num()), escaped, maxD2);
+    if (threads > 1) ranges.time(t) = omp_get_wtime() - started;
+  });
+  if (threads > 1) ranges.rebalance();
+  for (const ThreadResult& r : results) {
+    escaped |= r.flag;
+    maxD2 = std::max(maxD2, r.value);
   }
   kickPending_ = false;
   stateCurrent_ = false;

@@ -92,6 +92,7 @@ class Simulation {
   NeighborList list_;
   PairSums sums_;
   PairBuffer pairBuffer_;
+  ThreadRanges driftRanges_;  // the drift's own: a core's speed differs between the two passes
   long long step_;
   bool overlapCheck_ = true;
   bool stateCurrent_ = true;      // state_ holds the present x, y, vx, vy, fx, fy

@@ -18,7 +18,6 @@
 
 #include "particle/initial_state.hpp"
 #include "particle/simulation.hpp"
-#include "particle/threads.hpp"
 
 using namespace rheoband::particle;
 
@@ -43,7 +42,6 @@ int main(int argc, char** argv) {
   double u = 2e-4, phi = 0.75, rate = 1e-4, dt = 0.02, damping = 2.0;
   double skin = IntegratorParams{}.skin;
   long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
-  ensureShortOpenMPSpin(argv);  // as the rheoband program
   const std::pair<std::string, double*> realOptions[] = {{"--u", &u},     {"--skin", &skin},
                                                          {"--phi", &phi}, {"--rate", &rate},
                                                          {"--dt", &dt},   {"--damping", &damping}};

@@ -7,7 +7,6 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
-#include "particle/threads.hpp"
 
 namespace rheoband::cli {
 
@@ -31,10 +30,6 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 }  // namespace rheoband::cli
 
 int main(int argc, char** argv) {
-  // Idle OpenMP threads spin briefly, then sleep: on shared cores a thread spinning forever
-  // steals the time its partner needs (measured: 2 threads 3.6x slower than 1 at N = 2e4 when the
-  // machine is loaded). The user's setting wins (particle/threads.hpp).
-  rheoband::particle::ensureShortOpenMPSpin(argv);
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);

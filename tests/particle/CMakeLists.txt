@@ -7,3 +7,4 @@ add_rheoband_test(test_particle_pair_kernel_simd SOURCES test_pair_kernel_simd.c
 if(RHEOBAND_NATIVE)
   set_source_files_properties(test_pair_kernel_simd.cpp PROPERTIES COMPILE_OPTIONS -march=native)
 endif()
+add_rheoband_test(test_particle_thread_team SOURCES test_thread_team.cpp LIBS rheoband_particle)
