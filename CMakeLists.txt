@@ -11,6 +11,7 @@ endif()
 
 option(RHEOBAND_WERROR "Treat compiler warnings as errors" OFF)
 option(RHEOBAND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(RHEOBAND_SANITIZE_THREAD "Build with ThreadSanitizer (the engine's thread team)" OFF)
 option(RHEOBAND_BUILD_TESTS "Build the test suite" ON)
 option(RHEOBAND_BUILD_BENCH "Build the benchmarks" ON)
 option(RHEOBAND_NATIVE "Compile the particle engine for the build machine's CPU (-march=native)" ON)
@@ -30,6 +31,10 @@ target_compile_options(rheoband_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 if(RHEOBAND_SANITIZE)
   target_compile_options(rheoband_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(rheoband_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(RHEOBAND_SANITIZE_THREAD)
+  target_compile_options(rheoband_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(rheoband_warnings INTERFACE -fsanitize=thread)
 endif()
 
 # Dependencies: all from Debian packages (scripts/install-deps.sh).
