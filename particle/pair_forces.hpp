@@ -105,10 +105,9 @@ struct PairChunk {
     }
   }
 };
-struct HaloPair {
+struct HaloPair {  // 24 bytes: the other thread reads these every step
   std::int32_t second;
   double fx, fy;
-  PairTerms terms;  // sampled steps only
 };
 // The particle ranges of the threads in the force pass and the drift. The sums do not depend on
 // them (see computePairForces), so they need not be equal: after each pass they move towards
@@ -166,6 +165,7 @@ struct PairBuffer {
   std::vector<ThreadResult> results;        // per thread, of the last pass
   std::vector<PairChunk> chunk;             // per thread
   std::vector<std::vector<HaloPair>> halo;  // per thread, in the order the pairs were summed
+  std::vector<std::vector<PairTerms>> haloTerms;  // beside halo, on sampled steps only
   std::vector<double> force;                // (fx, fy) of particle i at 2 i, 2 i + 1
   std::vector<double> recordStore;          // (x, y, vx, vy) per particle, 32-byte aligned
   double* records(std::size_t n) {
@@ -311,6 +311,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
   const int threads = engineThreads(n);
   buffer.chunk.resize(static_cast<std::size_t>(threads));
   buffer.halo.resize(static_cast<std::size_t>(threads));
+  buffer.haloTerms.resize(static_cast<std::size_t>(threads));
   buffer.force.resize(2 * n);
   double* forceData = buffer.force.data();
   constexpr bool kPacked = Kernel::kPacked && !kSample;
@@ -341,7 +342,9 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     }
     PairChunk& out = buffer.chunk[t];
     std::vector<HaloPair>& halo = buffer.halo[t];
+    std::vector<PairTerms>& haloTerms = buffer.haloTerms[t];
     halo.clear();
+    haloTerms.clear();
     for (std::size_t i1 = end; i1 > begin;) {
       const std::size_t i0 = i1 - std::min(kChunkParticles, i1 - begin);
       const std::size_t p0 = list.pairStart(i0), p1 = list.pairStart(i1);
@@ -369,7 +372,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
           if (j < end) {
             store2(force + 2 * j, load2(force + 2 * j) - f);
           } else {
-            halo.push_back({second[p], f[0], f[1], PairTerms{}});
+            halo.push_back({second[p], f[0], f[1]});
           }
         }
 #else
@@ -395,7 +398,8 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
               store2(force + 2 * j, load2(force + 2 * j) - f);
               if constexpr (kSample) sums->addHalf(j, terms);
             } else {
-              halo.push_back({second[p], f[0], f[1], terms});
+              halo.push_back({second[p], f[0], f[1]});
+              if constexpr (kSample) haloTerms.push_back(terms);
             }
           }
           // nothing has been added to i yet: its partners of lower index come later
@@ -409,12 +413,14 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
     team.barrier();
     // the halos of the earlier threads, nearest first: their pairs have lower first indices
     for (std::size_t u = t; u-- > 0;) {
-      for (const HaloPair& h : buffer.halo[u]) {
+      const std::vector<HaloPair>& from = buffer.halo[u];
+      for (std::size_t k = 0; k < from.size(); ++k) {
+        const HaloPair& h = from[k];
         const auto j = static_cast<std::size_t>(h.second);
         if (j < begin || j >= end) continue;
         force[2 * j] -= h.fx;
         force[2 * j + 1] -= h.fy;
-        if constexpr (kSample) sums->addHalf(j, h.terms);
+        if constexpr (kSample) sums->addHalf(j, buffer.haloTerms[u][k]);
       }
     }
     double* __restrict fx = s.fx.data();
