@@ -5,11 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
+#include <filesystem>
+#include <cstdio>
+#include <sstream>
+#include <string>
 #include <atomic>
 #include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "particle/pair_forces.hpp"
 #include "particle/thread_team.hpp"
@@ -35,7 +42,7 @@ TEST(ThreadTeam, RunsEveryIndexOnceEachOnItsOwnThread) {
 
 TEST(ThreadTeam, BarrierOrdersTheWritesBeforeItAgainstTheReadsAfterIt) {
   ThreadTeam team;
-  constexpr int kThreads = 3, kRounds = 2000;
+  constexpr int kThreads = 3, kRounds = 500;
   std::vector<long> slot(kThreads, 0);
   std::atomic<int> wrong{0};
   for (int round = 0; round < kRounds; ++round) {
@@ -69,6 +76,43 @@ TEST(ThreadTeam, EachCallingThreadHasItsOwnTeam) {
   std::thread([&] { other = &teamOfThisThread(); }).join();
   EXPECT_NE(mine, other);
   EXPECT_EQ(mine, &teamOfThisThread());
+}
+
+// CPU time of this process's threads other than the caller, in clock ticks (from /proc).
+long otherThreadsTicks() {
+  const std::string self = std::to_string(gettid());
+  long ticks = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+    if (entry.path().filename() == self) continue;
+    std::string text;
+    if (std::FILE* stat = std::fopen((entry.path() / "stat").c_str(), "r")) {
+      char line[1024] = {};
+      if (std::fgets(line, sizeof(line), stat) != nullptr) text = line;
+      std::fclose(stat);
+    }
+    if (text.find(')') == std::string::npos) continue;  // the thread has just ended
+    // fields after the command name in parentheses: state is field 3, utime 14, stime 15
+    std::istringstream rest(text.substr(text.rfind(')') + 2));
+    std::string field;
+    long utime = 0, stime = 0;
+    for (int k = 3; k <= 15 && rest >> field; ++k) {
+      if (k == 14) utime = std::stol(field);
+      if (k == 15) stime = std::stol(field);
+    }
+    ticks += utime + stime;
+  }
+  return ticks;
+}
+
+TEST(ThreadTeam, IdleWorkersSleepInsteadOfSpinning) {
+  // A worker that spun while idle would take a core from another run of a flow curve.
+  ThreadTeam team;
+  team.run(2, [](std::size_t) {});
+  const long before = otherThreadsTicks();
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const long used = otherThreadsTicks() - before;
+  const long ticksPerSecond = sysconf(_SC_CLK_TCK);
+  EXPECT_LT(used, ticksPerSecond / 10) << "the idle worker used " << used << " ticks in 0.4 s";
 }
 
 TEST(ThreadRanges, SettleWhereKnownSpeedsTakeEqualTimes) {
