@@ -1,15 +1,23 @@
 #pragma once
 // The drift of velocity Verlet on the packed records: first half kick, drift, Lees-Edwards remap,
-// the unwrapped coordinates and the displacement since the list build less the affine one (the
-// D of the rebuild rule, neighbor_list.hpp). driftRange is the reference; driftRangeSimd
-// (AVX-512) does the same operations in the same order on eight particles at a time, reading and writing eight records with whole-vector loads and stores
-// (the compiler's own vectorization of driftRange stores them element by element).
-// tests/particle/test_pair_kernel_simd.cpp compares the two bit for bit.
+// and the unwrapped coordinates. driftReference is the reference: it updates every particle's
+// unwrapped coordinates in the loop. The fast path reads and writes only the records and the
+// forces (the drift is bandwidth-bound: 80 of the reference's 128 bytes per particle):
+// - driftRecords (driftRecordsSimd on AVX-512, eight records at a time with whole-vector loads
+//   and stores) moves the records and lists the particles whose step crossed the y boundary or
+//   wrapped in x (DriftEvent, rare);
+// - driftUnwrapped then updates the unwrapped coordinates of those particles and of the particles
+//   some images away from the cell (imageBits: they stream by a velocity jump per image each
+//   step), with the reference's arithmetic. The others' unwrapped coordinates do not change.
+// Both report the largest squared peculiar velocity, (vx - rate (y - L/2), vy) at the half step,
+// which bounds the growth of the rebuild rule's D (Simulation::listNeedsRebuild).
+// tests/particle/test_pair_kernel_simd.cpp compares the fast paths with the reference bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
-#include "particle/neighbor_list.hpp"
 #include "particle/simd.hpp"
 
 namespace rheoband::particle {
@@ -18,31 +26,42 @@ struct DriftArrays {
   double* records;      // (x, y, vx, vy) per particle
   const double* force;  // (fx, fy) per particle
   double *unwrapX, *unwrapY;
-  const double *refX, *refY;  // the list's reference positions (unwrapped)
 };
 struct DriftParams {
   double dt, half, length, offset, jump, invLength, jumpDt;
-  double strain;  // since the list build, after this step
+  double rate;  // of the imposed shear, for the peculiar velocity
+};
+// A particle whose step crossed the y boundary (crossed = +1 through the top, -1 through the
+// bottom) or wrapped in x: its unwrapped x takes moved = x before the remap - x after.
+struct DriftEvent {
+  std::int32_t index;
+  double moved, crossed;
+};
+// One thread's part of a drift, a cache line apart from the next thread's.
+struct alignas(64) DriftOutput {
+  int escaped = 0;             // a particle left the cell (or became NaN): a blow-up
+  double maxPeculiar2 = 0.0;   // the largest squared peculiar velocity
+  std::vector<DriftEvent> events;  // in increasing index
+  void clear() {
+    escaped = 0;
+    maxPeculiar2 = 0.0;
+    events.clear();
+  }
 };
 
 // Particles [begin, end); with kPendingKick the deferred closing kick of the last step first
-// (the same operations as applying it then). Accumulates the blow-up flag and the largest
-// squared displacement since the list build.
+// (the same operations as applying it then).
 // (the loops take the arrays as restrict parameters: they never overlap)
-#define RHEOBAND_DRIFT_ARRAYS                                                         \
-  double *__restrict records, const double *__restrict force, double *__restrict ux,  \
-      double *__restrict uy, const double *__restrict refX, const double *__restrict refY
-#define RHEOBAND_DRIFT_ARGS(a) a.records, a.force, a.unwrapX, a.unwrapY, a.refX, a.refY
-
 template <bool kPendingKick>
-void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, std::size_t end,
-               int& escapedOut, double& maxD2Out) {
+void driftReference(double* __restrict records, const double* __restrict force,
+                    double* __restrict ux, double* __restrict uy, const DriftParams& p,
+                    std::size_t begin, std::size_t end, int& escapedOut, double& maxPeculiar2Out) {
   const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
-  const double invLength = p.invLength, jumpDt = p.jumpDt;
-  const double strain = p.strain, halfLength = 0.5 * p.length;
+  const double invLength = p.invLength, jumpDt = p.jumpDt, rate = p.rate;
+  const double halfLength = 0.5 * p.length;
   int escaped = 0;
-  double maxD2 = 0.0;
-#pragma omp simd reduction(| : escaped) reduction(max : maxD2)
+  double maxW2 = 0.0;
+#pragma omp simd reduction(| : escaped) reduction(max : maxW2)
   for (std::size_t i = begin; i < end; ++i) {
     const double fx = force[2 * i], fy = force[2 * i + 1];
     double vx = records[4 * i + 2], vy = records[4 * i + 3];
@@ -52,8 +71,11 @@ void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, s
     }
     const double vxHalf = vx + half * fx;
     const double vyHalf = vy + half * fy;
+    const double yOld = records[4 * i + 1];
+    const double wx = vxHalf - rate * (yOld - halfLength);
+    maxW2 = std::max(maxW2, wx * wx + vyHalf * vyHalf);
     double x = records[4 * i] + dt * vxHalf;
-    double y = records[4 * i + 1] + dt * vyHalf;
+    double y = yOld + dt * vyHalf;
     const double x0 = x;
     // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
     // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
@@ -74,27 +96,89 @@ void driftLoop(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin, s
     records[4 * i + 1] = y;
     records[4 * i + 2] = vxHalf - crossed * jump;
     records[4 * i + 3] = vyHalf;
-    maxD2 = std::max(maxD2,
-                     offFlowDisplacement2(x + ux[i], y + uy[i], refX[i], refY[i], strain, halfLength));
   }
   escapedOut |= escaped;
-  maxD2Out = std::max(maxD2Out, maxD2);
+  maxPeculiar2Out = std::max(maxPeculiar2Out, maxW2);
 }
 
+// The records of [begin, end) as driftReference moves them; the unwrapped coordinates are left
+// to driftUnwrapped, with the events listed in out.
 template <bool kPendingKick>
-void driftRange(const DriftArrays& a, const DriftParams& p, std::size_t begin, std::size_t end,
-                int& escapedOut, double& maxD2Out) {
-  driftLoop<kPendingKick>(RHEOBAND_DRIFT_ARGS(a), p, begin, end, escapedOut, maxD2Out);
+void driftRecords(double* __restrict records, const double* __restrict force,
+                  const DriftParams& p, std::size_t begin, std::size_t end, DriftOutput& out) {
+  const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
+  const double rate = p.rate, halfLength = 0.5 * p.length;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double fx = force[2 * i], fy = force[2 * i + 1];
+    double vx = records[4 * i + 2], vy = records[4 * i + 3];
+    if constexpr (kPendingKick) {
+      vx += half * fx;
+      vy += half * fy;
+    }
+    const double vxHalf = vx + half * fx;
+    const double vyHalf = vy + half * fy;
+    const double yOld = records[4 * i + 1];
+    const double wx = vxHalf - rate * (yOld - halfLength);
+    out.maxPeculiar2 = std::max(out.maxPeculiar2, wx * wx + vyHalf * vyHalf);
+    double x = records[4 * i] + dt * vxHalf;
+    double y = yOld + dt * vyHalf;
+    const double x0 = x;
+    const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
+    y -= crossed * length;
+    x -= crossed * offset;
+    x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
+    x -= (x >= length ? 1.0 : 0.0) * length;
+    out.escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
+    if (crossed != 0.0 || !(x0 == x)) {
+      out.events.push_back({static_cast<std::int32_t>(i), x0 - x, crossed});
+    }
+    records[4 * i] = x;
+    records[4 * i + 1] = y;
+    records[4 * i + 2] = vxHalf - crossed * jump;
+    records[4 * i + 3] = vyHalf;
+  }
+}
+
+// Whether a particle is some images away from the cell: bit i of imageBits.
+inline bool awayFromCell(double unwrapY, double invLength) {
+  return std::nearbyint(unwrapY * invLength) != 0.0;
+}
+
+// The unwrapped coordinates of [begin, end) after driftRecords: what driftReference adds, to
+// the particles that can get anything but +0 (an event, or some images away from the cell).
+inline void driftUnwrapped(double* __restrict ux, double* __restrict uy,
+                           const std::uint64_t* __restrict imageBits, const DriftParams& p,
+                           std::size_t begin, std::size_t end,
+                           const std::vector<DriftEvent>& events) {
+  const double invLength = p.invLength, jumpDt = p.jumpDt, length = p.length;
+  std::size_t next = 0;  // the first event not below the particle at hand
+  for (std::size_t word = begin / 64; word * 64 < end; ++word) {
+    std::uint64_t bits = imageBits[word];
+    if (word * 64 < begin) bits &= ~std::uint64_t{0} << (begin - word * 64);
+    if ((word + 1) * 64 > end) bits &= (std::uint64_t{1} << (end - word * 64)) - 1;
+    while (bits != 0) {
+      const std::size_t i = word * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
+      bits &= bits - 1;
+      while (next < events.size() && static_cast<std::size_t>(events[next].index) < i) ++next;
+      if (next < events.size() && static_cast<std::size_t>(events[next].index) == i) continue;
+      ux[i] += 0.0 + std::nearbyint(uy[i] * invLength) * jumpDt;  // moved is +0
+    }
+  }
+  for (const DriftEvent& e : events) {
+    const auto i = static_cast<std::size_t>(e.index);
+    const double images = std::nearbyint(uy[i] * invLength);
+    uy[i] += e.crossed * length;
+    ux[i] += e.moved + images * jumpDt;
+  }
 }
 
 #if defined(__AVX512F__)
 template <bool kPendingKick>
-void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begin,
-                   std::size_t end, int& escapedOut, double& maxD2Out) {
+void driftRecordsSimd(double* __restrict records, const double* __restrict force,
+                      const DriftParams& p, std::size_t begin, std::size_t end, DriftOutput& out) {
   const __m512d dt = _mm512_set1_pd(p.dt), half = _mm512_set1_pd(p.half);
   const __m512d length = _mm512_set1_pd(p.length), offset = _mm512_set1_pd(p.offset);
-  const __m512d jump = _mm512_set1_pd(p.jump), invLength = _mm512_set1_pd(p.invLength);
-  const __m512d jumpDt = _mm512_set1_pd(p.jumpDt), strain = _mm512_set1_pd(p.strain);
+  const __m512d jump = _mm512_set1_pd(p.jump), rate = _mm512_set1_pd(p.rate);
   const __m512d halfLength = _mm512_set1_pd(0.5 * p.length);
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   // (records of particles 0-1, 2-3, 4-5, 6-7) <-> (x, y, vx, vy of the eight), via unpack
@@ -106,7 +190,7 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
   const __m512i odds = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
   auto oneWhere = [&](__mmask8 m) { return _mm512_maskz_mov_pd(m, one); };
   __mmask8 escaped = 0;
-  __m512d maxD2 = zero;
+  __m512d maxW2 = zero;
   std::size_t i = begin;
   for (; i + 8 <= end; i += 8) {
     double* rec = records + 4 * i;
@@ -128,18 +212,17 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
     }
     const __m512d vxHalf = _mm512_add_pd(vx, _mm512_mul_pd(half, fx));
     const __m512d vyHalf = _mm512_add_pd(vy, _mm512_mul_pd(half, fy));
+    const __m512d wx = _mm512_sub_pd(vxHalf, _mm512_mul_pd(rate, _mm512_sub_pd(yr, halfLength)));
+    maxW2 = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(wx, wx), _mm512_mul_pd(vyHalf, vyHalf)),
+                          maxW2);
     __m512d x = _mm512_add_pd(xr, _mm512_mul_pd(dt, vxHalf));
     __m512d y = _mm512_add_pd(yr, _mm512_mul_pd(dt, vyHalf));
     const __m512d x0 = x;
-    __m512d uyi = _mm512_loadu_pd(uy + i);
-    const __m512d images = _mm512_roundscale_pd(_mm512_mul_pd(uyi, invLength),
-                                                _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
     const __m512d crossed =
         _mm512_sub_pd(oneWhere(_mm512_cmp_pd_mask(y, length, _CMP_GE_OQ)),
                       oneWhere(_mm512_cmp_pd_mask(y, zero, _CMP_LT_OQ)));
     y = _mm512_sub_pd(y, _mm512_mul_pd(crossed, length));
     x = _mm512_sub_pd(x, _mm512_mul_pd(crossed, offset));
-    uyi = _mm512_add_pd(uyi, _mm512_mul_pd(crossed, length));
     const __m512d wrapX = _mm512_sub_pd(oneWhere(_mm512_cmp_pd_mask(x, length, _CMP_GE_OQ)),
                                         oneWhere(_mm512_cmp_pd_mask(x, zero, _CMP_LT_OQ)));
     x = _mm512_sub_pd(x, _mm512_mul_pd(wrapX, length));
@@ -149,11 +232,19 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
         _mm512_cmp_pd_mask(y, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(y, length, _CMP_LT_OQ) &
         _mm512_cmp_pd_mask(x, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x, length, _CMP_LT_OQ);
     escaped |= static_cast<__mmask8>(~inside);
-    const __m512d moved = _mm512_sub_pd(x0, x);
-    const __m512d uxi = _mm512_add_pd(_mm512_loadu_pd(ux + i),
-                                      _mm512_add_pd(moved, _mm512_mul_pd(images, jumpDt)));
-    _mm512_storeu_pd(ux + i, uxi);
-    _mm512_storeu_pd(uy + i, uyi);
+    // rare: a crossing or a wrap (or a NaN, which is also an escape)
+    const __mmask8 event = _mm512_cmp_pd_mask(crossed, zero, _CMP_NEQ_OQ) |
+                           _mm512_cmp_pd_mask(x0, x, _CMP_NEQ_UQ);
+    if (event != 0) {
+      alignas(64) double moved[8], crossings[8];
+      _mm512_store_pd(moved, _mm512_sub_pd(x0, x));
+      _mm512_store_pd(crossings, crossed);
+      for (unsigned lane = 0; lane < 8; ++lane) {
+        if ((event >> lane) & 1u) {
+          out.events.push_back({static_cast<std::int32_t>(i + lane), moved[lane], crossings[lane]});
+        }
+      }
+    }
     const __m512d vxOut = _mm512_sub_pd(vxHalf, _mm512_mul_pd(crossed, jump));
     // back to records: (x, vx) and (y, vy) interleaved as after the unpacks, then unpacked
     const __m512d xl = _mm512_permutex2var_pd(x, spreadLow, vxOut);
@@ -164,38 +255,24 @@ void driftLoopSimd(RHEOBAND_DRIFT_ARRAYS, const DriftParams& p, std::size_t begi
     _mm512_storeu_pd(rec + 8, _mm512_unpackhi_pd(xl, yl));
     _mm512_storeu_pd(rec + 16, _mm512_unpacklo_pd(xh, yh));
     _mm512_storeu_pd(rec + 24, _mm512_unpackhi_pd(xh, yh));
-    const __m512d refYi = _mm512_loadu_pd(refY + i);
-    const __m512d dx = _mm512_sub_pd(
-        _mm512_sub_pd(_mm512_add_pd(x, uxi), _mm512_loadu_pd(refX + i)),
-        _mm512_mul_pd(strain, _mm512_sub_pd(refYi, halfLength)));
-    const __m512d dy = _mm512_sub_pd(_mm512_add_pd(y, uyi), refYi);
-    // (a NaN d2 comes with the escape flag: the caller stops the run whatever the maximum)
-    maxD2 = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), maxD2);
   }
-  escapedOut |= static_cast<int>(escaped != 0);
-  maxD2Out = std::max(maxD2Out, _mm512_reduce_max_pd(maxD2));
-  driftLoop<kPendingKick>(records, force, ux, uy, refX, refY, p, i, end, escapedOut, maxD2Out);
-}
-
-template <bool kPendingKick>
-void driftRangeSimd(const DriftArrays& a, const DriftParams& p, std::size_t begin,
-                    std::size_t end, int& escapedOut, double& maxD2Out) {
-  driftLoopSimd<kPendingKick>(RHEOBAND_DRIFT_ARGS(a), p, begin, end, escapedOut, maxD2Out);
+  out.escaped |= static_cast<int>(escaped != 0);
+  out.maxPeculiar2 = std::max(out.maxPeculiar2, _mm512_reduce_max_pd(maxW2));
+  driftRecords<kPendingKick>(records, force, p, i, end, out);
 }
 #endif
 
-// The vectorized drift where the compiler targets AVX-512, the reference elsewhere.
+// The fast drift of [begin, end): the records (vectorized where the compiler targets AVX-512),
+// then the unwrapped coordinates.
 template <bool kPendingKick>
-void driftRangeFastest(const DriftArrays& a, const DriftParams& p, std::size_t begin,
-                       std::size_t end, int& escapedOut, double& maxD2Out) {
+void driftRange(const DriftArrays& a, const std::uint64_t* imageBits, const DriftParams& p,
+                std::size_t begin, std::size_t end, DriftOutput& out) {
 #if defined(__AVX512F__)
-  driftRangeSimd<kPendingKick>(a, p, begin, end, escapedOut, maxD2Out);
+  driftRecordsSimd<kPendingKick>(a.records, a.force, p, begin, end, out);
 #else
-  driftRange<kPendingKick>(a, p, begin, end, escapedOut, maxD2Out);
+  driftRecords<kPendingKick>(a.records, a.force, p, begin, end, out);
 #endif
+  driftUnwrapped(a.unwrapX, a.unwrapY, imageBits, p, begin, end, out.events);
 }
 
 }  // namespace rheoband::particle
-
-#undef RHEOBAND_DRIFT_ARRAYS
-#undef RHEOBAND_DRIFT_ARGS

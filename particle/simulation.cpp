@@ -102,6 +102,9 @@ void Simulation::packRecords() {
   }
   recordsCurrent_ = true;
   kickPending_ = false;
+  // the state may have changed in any way since the records were last current
+  rebuildImageBits();
+  displacementBound_ = std::numeric_limits<double>::infinity();
 }
 
 void Simulation::computeForces(bool sample) {
@@ -116,6 +119,7 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
   if (rebuild || reorder) {
     syncState();  // the list reads the state's positions
     list_.build(state_, box_, reorder);
+    displacementBound_ = 0.0;
     if (reorder) recordsCurrent_ = false;  // a reorder permutes the state, not the records
   }
   // sampled steps (and builds without the packed kernel): the generic kernel on the state
@@ -159,49 +163,44 @@ double Simulation::driftAndRemap() {
   const double dt = integrator_.dt, half = 0.5 * dt;
   box_.setStrain(box_.strain() + rate_ * dt);
   const double length = box_.length();
-  const double offset = box_.wrappedOffset();
+  const double invLength = 1.0 / length;
   const double jump = rate_ * length;
   auto& s = state_;
-  double* __restrict records = pairBuffer_.records(n);
-  const double* __restrict force = pairBuffer_.force.data();
-  double* __restrict ux = s.unwrapX.data();
-  double* __restrict uy = s.unwrapY.data();
-  // displacement since the last list build, for the rebuild rule (no reference yet: rebuild)
-  const bool measure = list_.referenceX() != nullptr && list_.referenceSize() == n;
-  std::vector<double> noReference(measure ? 0 : n, 0.0);  // before the first build only
-  const double* __restrict refX = measure ? list_.referenceX() : noReference.data();
-  const double* __restrict refY = measure ? list_.referenceY() : noReference.data();
-  const double strainSinceBuild = measure ? list_.strainSinceBuild(box_) : 0.0;
-  const double invLength = 1.0 / length, jumpDt = jump * dt;
-  double maxD2 = 0.0;
-  int escaped = 0;
-  const DriftArrays arrays{records, force, ux, uy, refX, refY};
-  const DriftParams params{dt, half, length, offset, jump, invLength, jumpDt, strainSinceBuild};
+  const DriftArrays arrays{pairBuffer_.records(n), pairBuffer_.force.data(), s.unwrapX.data(),
+                           s.unwrapY.data()};
+  const DriftParams params{dt, half, length, box_.wrappedOffset(), jump, invLength, jump * dt,
+                           rate_};
   const bool pendingKick = kickPending_;
   const int threads = engineThreads(n);
   ThreadRanges& ranges = driftRanges_;
   ranges.prepare(n, threads);
-  std::vector<ThreadResult>& results = pairBuffer_.results;
-  results.assign(static_cast<std::size_t>(threads), ThreadResult{});
+  driftOut_.resize(static_cast<std::size_t>(threads));
+  const std::uint64_t* bits = imageBits_.data();
   teamOfThisThread().run(threads, [&](std::size_t t) {
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
     const double started = threads > 1 ? omp_get_wtime() : 0.0;
-    ThreadResult& out = results[t];
+    DriftOutput& out = driftOut_[t];
+    out.clear();
     if (pendingKick) {
-      driftRangeFastest<true>(arrays, params, begin, end, out.flag, out.value);
+      driftRange<true>(arrays, bits, params, begin, end, out);
     } else {
-      driftRangeFastest<false>(arrays, params, begin, end, out.flag, out.value);
+      driftRange<false>(arrays, bits, params, begin, end, out);
     }
     if (threads > 1) ranges.time(t) = omp_get_wtime() - started;
   });
   if (threads > 1) ranges.rebalance();
-  for (const ThreadResult& r : results) {
-    escaped |= r.flag;
-    maxD2 = std::max(maxD2, r.value);
-  }
   kickPending_ = false;
   stateCurrent_ = false;
-  if (!measure) maxD2 = std::numeric_limits<double>::infinity();
+  int escaped = 0;
+  double maxPeculiar2 = 0.0;
+  for (const DriftOutput& out : driftOut_) {
+    escaped |= out.escaped;
+    maxPeculiar2 = std::max(maxPeculiar2, out.maxPeculiar2);
+    for (const DriftEvent& e : out.events) {
+      const auto i = static_cast<std::size_t>(e.index);
+      setImageBit(i, awayFromCell(s.unwrapY[i], invLength));
+    }
+  }
   if (escaped) {
     syncState();
     for (std::size_t i = 0; i < n; ++i) {
@@ -213,6 +212,64 @@ double Simulation::driftAndRemap() {
     }
     throw BlowUp(step_ + 1, -1, "a particle left the cell");
   }
+  return maxPeculiar2;
+}
+
+void Simulation::setImageBit(std::size_t i, bool away) {
+  const std::uint64_t bit = std::uint64_t{1} << (i % 64);
+  imageBits_[i / 64] = away ? (imageBits_[i / 64] | bit) : (imageBits_[i / 64] & ~bit);
+}
+
+void Simulation::rebuildImageBits() {
+  const std::size_t n = state_.size();
+  imageBits_.assign(n / 64 + 1, 0);
+  const double invLength = 1.0 / box_.length();
+  for (std::size_t i = 0; i < n; ++i) setImageBit(i, awayFromCell(state_.unwrapY[i], invLength));
+}
+
+bool Simulation::listNeedsRebuild(double maxPeculiar2) {
+  // Per step every particle's D grows by at most dt (|w| + |rate| |D_y|), w its peculiar
+  // velocity at the half step (neighbor_list.hpp): a bound on max|D| that costs no memory
+  // traffic. Only when the bound would rebuild is D itself measured.
+  const double dt = integrator_.dt;
+  const double bound =
+      displacementBound_ + dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * displacementBound_);
+  // (an unknown bound, infinite, or a NaN velocity: measure; NaN compares false in the rule)
+  if (std::isfinite(bound)) {
+    displacementBound_ = bound;
+    if (!list_.needsRebuild(bound * bound, box_)) return false;
+  }
+  const double measured2 = maxDisplacement2();
+  if (list_.needsRebuild(measured2, box_)) return true;
+  displacementBound_ = std::sqrt(measured2);
+  return false;
+}
+
+double Simulation::maxDisplacement2() const {
+  const std::size_t n = state_.size();
+  if (list_.referenceX() == nullptr || list_.referenceSize() != n) {
+    return std::numeric_limits<double>::infinity();  // before the first build
+  }
+  const double* refX = list_.referenceX();
+  const double* refY = list_.referenceY();
+  const double* records = pairBuffer_.records();
+  const auto& s = state_;
+  const bool fromRecords = recordsCurrent_ && !stateCurrent_;
+  const double strain = list_.strainSinceBuild(box_), halfLength = 0.5 * box_.length();
+  const int threads = engineThreads(n);
+  std::vector<ThreadResult> largest(static_cast<std::size_t>(threads));
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    double maxD2 = 0.0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double x = fromRecords ? records[4 * i] : s.x[i];
+      const double y = fromRecords ? records[4 * i + 1] : s.y[i];
+      maxD2 = std::max(maxD2, offFlowDisplacement2(x + s.unwrapX[i], y + s.unwrapY[i], refX[i],
+                                                   refY[i], strain, halfLength));
+    }
+    largest[t].value = maxD2;
+  });
+  double maxD2 = 0.0;
+  for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
   return maxD2;
 }
 
@@ -228,11 +285,11 @@ void Simulation::checkFinite() {
 }
 
 void Simulation::stepFast(bool sample) {
-  const double maxDisplacement2 = driftAndRemap();
+  const double maxPeculiar2 = driftAndRemap();
   ++step_;
   // forces, then the closing half kick (in the same pass on sampled steps; deferred to the next
   // drift otherwise)
-  computeForces(sample, list_.needsRebuild(maxDisplacement2, box_), 0.5 * integrator_.dt);
+  computeForces(sample, listNeedsRebuild(maxPeculiar2), 0.5 * integrator_.dt);
 }
 
 void Simulation::step(bool sample) {

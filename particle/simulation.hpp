@@ -4,10 +4,12 @@
 // velocities in the damping, half kick). The shear rate is imposed through the box only:
 // no thermostat, no SLLOD; velocities are lab-frame and jump by rate * L across y.
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "particle/box.hpp"
+#include "particle/drift.hpp"
 #include "particle/neighbor_list.hpp"
 #include "particle/pair_forces.hpp"
 #include "particle/state.hpp"
@@ -63,6 +65,8 @@ class Simulation {
   const LeesEdwardsBox& box() const { return box_; }
   const PairSums& pairSums() const { return sums_; }
   const NeighborList& neighborList() const { return list_; }
+  // The integrator's bound on the rebuild rule's max|D| since the list build (tests).
+  double displacementBound() const { return displacementBound_; }
   const SystemParams& system() const { return system_; }
   const IntegratorParams& integrator() const { return integrator_; }
   // Sets all velocities to the affine profile v_x = rate (y - L/2), zero total momentum.
@@ -71,8 +75,14 @@ class Simulation {
   void setOverlapCheck(bool on) { overlapCheck_ = on; }
 
  private:
-  // First half kick, drift, remap; returns the largest squared displacement since the list build.
+  // First half kick, drift, remap; returns the largest squared peculiar velocity.
   double driftAndRemap();
+  // The rebuild rule (neighbor_list.hpp) from displacementBound_, after a drift whose largest
+  // squared peculiar velocity was maxPeculiar2; measures max|D| only when the bound is too large.
+  bool listNeedsRebuild(double maxPeculiar2);
+  double maxDisplacement2() const;  // the largest |D|^2 of the rebuild rule, measured
+  void setImageBit(std::size_t i, bool away);
+  void rebuildImageBits();
   void computeForces(bool sample, bool rebuild, double halfKick);
   void checkFinite();
   // One step, leaving the state's arrays stale on the fast path (see syncState).
@@ -93,6 +103,10 @@ class Simulation {
   PairSums sums_;
   PairBuffer pairBuffer_;
   ThreadRanges driftRanges_;  // the drift's own: a core's speed differs between the two passes
+  std::vector<DriftOutput> driftOut_;     // per thread
+  std::vector<std::uint64_t> imageBits_;  // bit i: particle i is some images away from the cell
+  // a bound on the rebuild rule's max|D| since the build (infinite: unknown, measure it)
+  double displacementBound_ = std::numeric_limits<double>::infinity();
   long long step_;
   bool overlapCheck_ = true;
   bool stateCurrent_ = true;      // state_ holds the present x, y, vx, vy, fx, fy

@@ -10,6 +10,7 @@
 
 #include "particle/initial_state.hpp"
 #include "particle/neighbor_list.hpp"
+#include "particle/simulation.hpp"
 
 using namespace rheoband::particle;
 
@@ -151,3 +152,49 @@ TEST(NeighborList, RebuildRuleCountsDisplacementsOffTheFlowAndTheStrain) {
   ASSERT_GT(0.03 * 0.5 * box0.length(), 0.3);
   EXPECT_TRUE(list.needsRebuild(start, sheared));
 }
+
+namespace rheoband::particle {
+namespace {
+
+// The integrator decides most steps from a bound on max|D| grown from the peculiar velocities
+// (Simulation::listNeedsRebuild), and measures D only when the bound would rebuild. The bound
+// must never be below the measured max|D|: in steady shear at a high rate (the affine strain
+// term matters) and across the y boundary, step by step through several list builds.
+TEST(NeighborList, TheIntegratorsDisplacementBoundHoldsTheMeasuredDisplacement) {
+  SystemParams p;
+  p.n = 600;
+  p.phi = 0.8;
+  p.u = 0.02;
+  p.damping = 0.5;
+  p.seed = 5;
+  p.relaxSteps = 200;
+  IntegratorParams ip;
+  ip.dt = 0.02;
+  const double rate = 0.05;
+  Simulation sim(p, ip, rate, relaxedState(p, ip));
+  sim.setAffineVelocities();
+  sim.computeForces(false);
+  const long long buildsBefore = sim.neighborList().builds();
+  int compared = 0;
+  for (int k = 0; k < 1500; ++k) {
+    sim.step(false);
+    const NeighborList& list = sim.neighborList();
+    const ParticleState& s = sim.state();
+    const double strain = list.strainSinceBuild(sim.box()), half = 0.5 * sim.box().length();
+    double measured2 = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      measured2 = std::max(measured2,
+                           offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
+                                                list.referenceX()[i], list.referenceY()[i],
+                                                strain, half));
+    }
+    if (!std::isfinite(sim.displacementBound())) continue;  // unknown: the next step measures
+    ASSERT_GE(sim.displacementBound() * (1.0 + 1e-12), std::sqrt(measured2)) << "step " << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 1400);
+  EXPECT_GE(sim.neighborList().builds() - buildsBefore, 5) << "the run must cross list builds";
+}
+
+}  // namespace
+}  // namespace rheoband::particle

@@ -4,6 +4,7 @@
 // skipped where the compiler does not target AVX-512.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -88,8 +89,9 @@ namespace {
 
 // Arrays for a drift of n particles in a box of side 10: positions anywhere in the cell, steps
 // of up to a unit (many particles cross the y and x boundaries), unwrapped y several images away
+// (a third of them in the cell's own image)
 struct DriftCase {
-  std::vector<double> records, force, ux, uy, refX, refY;
+  std::vector<double> records, force, ux, uy;
   explicit DriftCase(std::size_t n, unsigned seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -99,60 +101,86 @@ struct DriftCase {
         records.push_back(v);
       force.push_back(2.0 * unit(rng) - 1.0);
       force.push_back(2.0 * unit(rng) - 1.0);
-      const double image = std::floor(7.0 * unit(rng)) - 3.0;
+      const double image = unit(rng) < 0.3 ? 0.0 : std::floor(7.0 * unit(rng)) - 3.0;
       uy.push_back(10.0 * image + 2.0 * unit(rng) - 1.0);  // rounds up or down
       ux.push_back(100.0 * unit(rng));
-      refX.push_back(10.0 * unit(rng));
-      refY.push_back(uy.back() + records[4 * i + 1] + 0.1 * unit(rng));
     }
     records[4 * 5 + 1] = 0.0;   // exactly on the lower edge
     records[4 * 6] = 0.0;  // drifts to -1e-17, and -1e-17 + L rounds to L
     records[4 * 6 + 2] = -2e-17;
     force[2 * 6] = 0.0;
   }
-  DriftArrays arrays() {
-    return {records.data(), force.data(), ux.data(), uy.data(), refX.data(), refY.data()};
+  DriftArrays arrays() { return {records.data(), force.data(), ux.data(), uy.data()}; }
+  std::vector<std::uint64_t> imageBits(double invLength) const {
+    std::vector<std::uint64_t> bits(uy.size() / 64 + 1, 0);
+    for (std::size_t i = 0; i < uy.size(); ++i) {
+      if (awayFromCell(uy[i], invLength)) bits[i / 64] |= std::uint64_t{1} << (i % 64);
+    }
+    return bits;
   }
 };
 
+// The fast drift (driftRecords or, with simd, driftRecordsSimd; then driftUnwrapped) against
+// driftReference on [begin, end).
 template <bool kPendingKick>
-void expectSameDrift(DriftCase reference, DriftCase simd, std::size_t begin, std::size_t end,
-                     double offset, bool expectEscape) {
-  const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15, 0.013};
-  int escapedA = 0, escapedB = 0;
-  double maxA = 0.0, maxB = 0.0;
-  driftRange<kPendingKick>(reference.arrays(), p, begin, end, escapedA, maxA);
-  driftRangeSimd<kPendingKick>(simd.arrays(), p, begin, end, escapedB, maxB);
-  EXPECT_EQ(escapedA, expectEscape ? 1 : 0);
-  EXPECT_EQ(escapedA, escapedB);
-  EXPECT_TRUE(sameBits(maxA, maxB)) << maxA << " " << maxB;
-  if (!expectEscape) {  // the largest |D|^2 of the rebuild rule (NeighborList::needsRebuild)
-    double maxD2 = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double x = reference.records[4 * i], y = reference.records[4 * i + 1];
-      const double dx = x + reference.ux[i] - reference.refX[i] - p.strain * (reference.refY[i] - 5.0);
-      const double dy = y + reference.uy[i] - reference.refY[i];
-      maxD2 = std::max(maxD2, dx * dx + dy * dy);
+void expectSameDrift(DriftCase reference, DriftCase fast, std::size_t begin, std::size_t end,
+                     double offset, bool expectEscape, bool simd) {
+  const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15, 0.03};
+  // the largest squared peculiar velocity, (vx - rate (y - L/2), vy) at the half step
+  double expectedW2 = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double* r = &reference.records[4 * i];
+    const double fx = reference.force[2 * i], fy = reference.force[2 * i + 1];
+    const double kick = kPendingKick ? 2.0 : 1.0;  // the deferred closing kick, then the opening
+    double vx = r[2], vy = r[3];
+    for (int k = 0; k < static_cast<int>(kick); ++k) {
+      vx += p.half * fx;
+      vy += p.half * fy;
     }
-    EXPECT_EQ(maxD2, maxA);
+    const double wx = vx - p.rate * (r[1] - 5.0);
+    expectedW2 = std::max(expectedW2, wx * wx + vy * vy);
+  }
+  int escaped = 0;
+  double maxW2 = 0.0;
+  driftReference<kPendingKick>(reference.records.data(), reference.force.data(),
+                               reference.ux.data(), reference.uy.data(), p, begin, end, escaped,
+                               maxW2);
+  const std::vector<std::uint64_t> bits = fast.imageBits(p.invLength);
+  DriftOutput out;
+  if (simd) {
+#if defined(__AVX512F__)
+    driftRecordsSimd<kPendingKick>(fast.records.data(), fast.force.data(), p, begin, end, out);
+#endif
+  } else {
+    driftRecords<kPendingKick>(fast.records.data(), fast.force.data(), p, begin, end, out);
+  }
+  driftUnwrapped(fast.ux.data(), fast.uy.data(), bits.data(), p, begin, end, out.events);
+  EXPECT_EQ(escaped, expectEscape ? 1 : 0);
+  EXPECT_EQ(escaped, out.escaped);
+  EXPECT_TRUE(sameBits(maxW2, out.maxPeculiar2)) << maxW2 << " " << out.maxPeculiar2;
+  if (!expectEscape) {
+    EXPECT_GT(out.events.size(), (end - begin) / 50) << "the case must exercise the crossings and wraps";
+    EXPECT_TRUE(std::is_sorted(out.events.begin(), out.events.end(),
+                               [](const DriftEvent& a, const DriftEvent& b) { return a.index < b.index; }));
+    EXPECT_EQ(maxW2, expectedW2);
   }
   auto same = [](const std::vector<double>& a, const std::vector<double>& b, const char* name) {
     for (std::size_t k = 0; k < a.size(); ++k)
       ASSERT_TRUE(sameBits(a[k], b[k]) || (std::isnan(a[k]) && std::isnan(b[k])))
           << name << "[" << k << "]: " << a[k] << " vs " << b[k];
   };
-  same(reference.records, simd.records, "records");
-  same(reference.ux, simd.ux, "unwrapX");
-  same(reference.uy, simd.uy, "unwrapY");
+  same(reference.records, fast.records, "records");
+  same(reference.ux, fast.ux, "unwrapX");
+  same(reference.uy, fast.uy, "unwrapY");
 }
 
 }  // namespace
 
-// The AVX-512 drift against the reference loop: positions, velocities (with the pending kick
-// and the velocity jump across y), unwrapped coordinates, the largest
-// displacement and the blow-up flag, bit for bit; ranges that start and end inside a vector.
+// The fast drifts against the reference loop, which updates every particle's unwrapped
+// coordinates: positions, velocities (with the pending kick and the velocity jump across y),
+// unwrapped coordinates, the largest peculiar velocity and the blow-up flag, bit for bit;
+// ranges that start and end inside a vector (and inside a word of the image bits).
 TEST(DriftSimd, GivesTheReferenceBits) {
-#if defined(__AVX512F__)
   const DriftCase plain(1013, 7);
   std::size_t crossings = 0;  // the case must exercise the remap
   for (std::size_t i = 0; i < 1013; ++i) {
@@ -161,19 +189,24 @@ TEST(DriftSimd, GivesTheReferenceBits) {
     crossings += (y < 0.0 || y >= 10.0) ? 1 : 0;
   }
   ASSERT_GT(crossings, 30u);
-  for (double offset : {3.7, -2.1}) {
-    expectSameDrift<true>(plain, plain, 3, 1013, offset, false);
-    expectSameDrift<false>(plain, plain, 0, 1000, offset, false);
-  }
-  DriftCase escaping = plain;
-  escaping.records[4 * 100 + 2] = 1e3;  // flies out of the cell in one step
-  expectSameDrift<true>(escaping, escaping, 0, 1013, 3.7, true);
-  DriftCase notFinite = plain;
-  notFinite.force[2 * 1003 + 1] = std::numeric_limits<double>::quiet_NaN();  // last vector
-  expectSameDrift<false>(notFinite, notFinite, 8, 1008, -2.1, true);
+#if defined(__AVX512F__)
+  const bool paths[] = {false, true};
 #else
-  GTEST_SKIP() << "the compiler does not target AVX-512 here: the vectorized drift is not built";
+  const bool paths[] = {false};
 #endif
+  for (bool simd : paths) {
+    for (double offset : {3.7, -2.1}) {
+      expectSameDrift<true>(plain, plain, 3, 1013, offset, false, simd);
+      expectSameDrift<false>(plain, plain, 0, 1000, offset, false, simd);
+      expectSameDrift<false>(plain, plain, 70, 130, offset, false, simd);
+    }
+    DriftCase escaping = plain;
+    escaping.records[4 * 100 + 2] = 1e3;  // flies out of the cell in one step
+    expectSameDrift<true>(escaping, escaping, 0, 1013, 3.7, true, simd);
+    DriftCase notFinite = plain;
+    notFinite.force[2 * 1003 + 1] = std::numeric_limits<double>::quiet_NaN();  // last vector
+    expectSameDrift<false>(notFinite, notFinite, 8, 1008, -2.1, true, simd);
+  }
 }
 
 // The thread ranges follow the cores' measured speeds, so the sums must not depend on them:
