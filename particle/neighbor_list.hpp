@@ -16,6 +16,10 @@
 // while 2 max|D| + |Gamma| r_list < skin (less a margin of 1e-6 for round-off). Streaming along
 // the flow is no displacement: in a large sheared box the list is not rebuilt every
 // skin / (rate L dt) steps as it would be if the displacements were measured in the cell.
+// Per step D_i changes by dt (w_x + rate D_y,i, w_y), w = (vx - rate (y - L/2), vy) the peculiar
+// velocity at the half step (y before the step): so the integrator keeps the bound
+// B += dt (max|w| + |rate| B) and measures max|D| only when B would rebuild
+// (Simulation::listNeedsRebuild). When the list is rebuilt does not change the forces.
 #include <array>
 #include <cstdint>
 #include <vector>
