@@ -49,53 +49,72 @@ struct alignas(64) DriftOutput {
   }
 };
 
-// Particles [begin, end); with kPendingKick the deferred closing kick of the last step first
-// (the same operations as applying it then).
+// One particle's step: with kPendingKick the deferred closing kick of the last step first (the
+// same operations as applying it then), the half kick, the drift and the Lees-Edwards remap.
+struct ParticleDrift {
+  double vx, vy;       // at the half step, after the remap (the velocity jump across y)
+  double x, y;         // after the remap
+  double moved;        // x before the remap - x after
+  double crossed;      // +1 through the top, -1 through the bottom, else 0
+  double peculiar2;    // |(vx - rate (y - L/2), vy)|^2 at the half step, y before the step
+  int escaped;         // left the cell anyway (or became NaN): a blow-up, reported by the caller
+};
+template <bool kPendingKick>
+inline ParticleDrift driftParticle(const double* records, const double* force,
+                                   const DriftParams& p, std::size_t i) {
+  const double fx = force[2 * i], fy = force[2 * i + 1];
+  double vx = records[4 * i + 2], vy = records[4 * i + 3];
+  if constexpr (kPendingKick) {
+    vx += p.half * fx;
+    vy += p.half * fy;
+  }
+  const double vxHalf = vx + p.half * fx;
+  const double vyHalf = vy + p.half * fy;
+  const double yOld = records[4 * i + 1];
+  const double wx = vxHalf - p.rate * (yOld - 0.5 * p.length);
+  const double length = p.length;
+  double x = records[4 * i] + p.dt * vxHalf;
+  double y = yOld + p.dt * vyHalf;
+  const double x0 = x;
+  // Leaving through the top, the particle re-enters as the image below, shifted back by the
+  // offset and slower by the velocity jump (LAMMPS "remap v").
+  const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
+  y -= crossed * length;
+  x -= crossed * p.offset;
+  // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
+  x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
+  x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
+  const int escaped = static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
+  return {vxHalf - crossed * p.jump, vyHalf, x, y, x0 - x, crossed,
+          wx * wx + vyHalf * vyHalf, escaped};
+}
+
+inline void storeRecord(double* records, std::size_t i, const ParticleDrift& d) {
+  records[4 * i] = d.x;
+  records[4 * i + 1] = d.y;
+  records[4 * i + 2] = d.vx;
+  records[4 * i + 3] = d.vy;
+}
+
+// Particles [begin, end), every particle's unwrapped coordinates updated in the loop. In the
+// sheared plane a particle streams faster than its image in the cell by a velocity jump per net
+// crossing of y so far (images).
 // (the loops take the arrays as restrict parameters: they never overlap)
 template <bool kPendingKick>
 void driftReference(double* __restrict records, const double* __restrict force,
                     double* __restrict ux, double* __restrict uy, const DriftParams& p,
                     std::size_t begin, std::size_t end, int& escapedOut, double& maxPeculiar2Out) {
-  const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
-  const double invLength = p.invLength, jumpDt = p.jumpDt, rate = p.rate;
-  const double halfLength = 0.5 * p.length;
   int escaped = 0;
   double maxW2 = 0.0;
 #pragma omp simd reduction(| : escaped) reduction(max : maxW2)
   for (std::size_t i = begin; i < end; ++i) {
-    const double fx = force[2 * i], fy = force[2 * i + 1];
-    double vx = records[4 * i + 2], vy = records[4 * i + 3];
-    if constexpr (kPendingKick) {
-      vx += half * fx;
-      vy += half * fy;
-    }
-    const double vxHalf = vx + half * fx;
-    const double vyHalf = vy + half * fy;
-    const double yOld = records[4 * i + 1];
-    const double wx = vxHalf - rate * (yOld - halfLength);
-    maxW2 = std::max(maxW2, wx * wx + vyHalf * vyHalf);
-    double x = records[4 * i] + dt * vxHalf;
-    double y = yOld + dt * vyHalf;
-    const double x0 = x;
-    // Lees-Edwards remap: leaving through the top, the particle re-enters as the image below,
-    // shifted back by the offset and slower by the velocity jump (LAMMPS "remap v").
-    // net crossings of y so far: in the sheared plane the particle streams faster than its
-    // image in the cell by that many velocity jumps
-    const double images = std::nearbyint(uy[i] * invLength);
-    const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
-    y -= crossed * length;
-    x -= crossed * offset;
-    uy[i] += crossed * length;
-    // after the remap x lies in [-L/2, 3L/2) unless the particle flew half a box in one step
-    x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
-    x -= (x >= length ? 1.0 : 0.0) * length;  // -tiny + L rounds to L
-    // a particle that left the cell anyway (or became NaN) is a blow-up, reported by the caller
-    escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-    ux[i] += (x0 - x) + images * jumpDt;
-    records[4 * i] = x;
-    records[4 * i + 1] = y;
-    records[4 * i + 2] = vxHalf - crossed * jump;
-    records[4 * i + 3] = vyHalf;
+    const ParticleDrift d = driftParticle<kPendingKick>(records, force, p, i);
+    maxW2 = std::max(maxW2, d.peculiar2);
+    escaped |= d.escaped;
+    const double images = std::nearbyint(uy[i] * p.invLength);
+    uy[i] += d.crossed * p.length;
+    ux[i] += d.moved + images * p.jumpDt;
+    storeRecord(records, i, d);
   }
   escapedOut |= escaped;
   maxPeculiar2Out = std::max(maxPeculiar2Out, maxW2);
@@ -106,36 +125,14 @@ void driftReference(double* __restrict records, const double* __restrict force,
 template <bool kPendingKick>
 void driftRecords(double* __restrict records, const double* __restrict force,
                   const DriftParams& p, std::size_t begin, std::size_t end, DriftOutput& out) {
-  const double dt = p.dt, half = p.half, length = p.length, offset = p.offset, jump = p.jump;
-  const double rate = p.rate, halfLength = 0.5 * p.length;
   for (std::size_t i = begin; i < end; ++i) {
-    const double fx = force[2 * i], fy = force[2 * i + 1];
-    double vx = records[4 * i + 2], vy = records[4 * i + 3];
-    if constexpr (kPendingKick) {
-      vx += half * fx;
-      vy += half * fy;
+    const ParticleDrift d = driftParticle<kPendingKick>(records, force, p, i);
+    out.maxPeculiar2 = std::max(out.maxPeculiar2, d.peculiar2);
+    out.escaped |= d.escaped;
+    if (d.crossed != 0.0 || !(d.moved == 0.0)) {
+      out.events.push_back({static_cast<std::int32_t>(i), d.moved, d.crossed});
     }
-    const double vxHalf = vx + half * fx;
-    const double vyHalf = vy + half * fy;
-    const double yOld = records[4 * i + 1];
-    const double wx = vxHalf - rate * (yOld - halfLength);
-    out.maxPeculiar2 = std::max(out.maxPeculiar2, wx * wx + vyHalf * vyHalf);
-    double x = records[4 * i] + dt * vxHalf;
-    double y = yOld + dt * vyHalf;
-    const double x0 = x;
-    const double crossed = (y >= length ? 1.0 : 0.0) - (y < 0.0 ? 1.0 : 0.0);
-    y -= crossed * length;
-    x -= crossed * offset;
-    x -= ((x >= length ? 1.0 : 0.0) - (x < 0.0 ? 1.0 : 0.0)) * length;
-    x -= (x >= length ? 1.0 : 0.0) * length;
-    out.escaped |= static_cast<int>(!((y >= 0.0) & (y < length) & (x >= 0.0) & (x < length)));
-    if (crossed != 0.0 || !(x0 == x)) {
-      out.events.push_back({static_cast<std::int32_t>(i), x0 - x, crossed});
-    }
-    records[4 * i] = x;
-    records[4 * i + 1] = y;
-    records[4 * i + 2] = vxHalf - crossed * jump;
-    records[4 * i + 3] = vyHalf;
+    storeRecord(records, i, d);
   }
 }
 
