@@ -32,7 +32,7 @@ namespace rheoband::particle {
 
 // |D|^2 of the rebuild rule for a particle now at (uPlane, yPlane) = (x + unwrapX, y + unwrapY),
 // at (refX, refY) at the build, after a strain since the build in a box of half height
-// halfLength. One definition for the list's own check and the integrator's drift.
+// halfLength. One definition for the list's own check and the integrator's measurement.
 inline double offFlowDisplacement2(double uPlane, double yPlane, double refX, double refY,
                                    double strain, double halfLength) {
   const double dx = uPlane - refX - strain * (refY - halfLength);
