@@ -16,22 +16,10 @@ double maxDiameter(const ParticleState& s) {
 }  // namespace
 
 bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const {
-  if (!valid_ || refX_.size() != s.size()) return true;
-  const std::size_t n = s.size();
-  const double strain = strainSinceBuild(box), halfLength = 0.5 * box.length();
-  const int threads = engineThreads(n);
-  std::vector<ThreadResult> largest(static_cast<std::size_t>(threads));
-  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
-    double maxD2 = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-      maxD2 = std::max(maxD2, offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
-                                                   refX_[i], refY_[i], strain, halfLength));
-    }
-    largest[t].value = maxD2;
-  });
-  double maxD2 = 0.0;
-  for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
-  return needsRebuild(maxD2, box);
+  return needsRebuild(
+      maxDisplacement2(s, box, [&](std::size_t i) { return s.x[i]; },
+                       [&](std::size_t i) { return s.y[i]; }),
+      box);
 }
 
 bool NeighborList::needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const {

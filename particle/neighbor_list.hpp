@@ -20,12 +20,15 @@
 // velocity at the half step (y before the step): so the integrator keeps the bound
 // B += dt (max|w| + |rate| B) and measures max|D| only when B would rebuild
 // (Simulation::listNeedsRebuild). When the list is rebuilt does not change the forces.
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <cstdint>
 #include <vector>
 
 #include "particle/box.hpp"
 #include "particle/state.hpp"
+#include "particle/thread_team.hpp"
 #include "particle/threads.hpp"
 
 namespace rheoband::particle {
@@ -46,9 +49,30 @@ class NeighborList {
   NeighborList(double cutoffFactor, double skin) : cutoffFactor_(cutoffFactor), skin_(skin) {}
 
   bool needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const;
-  // The same rule, given the largest |D|^2 (the integrator measures it while it moves the
-  // particles, saving a pass).
+  // The same rule, given the largest |D|^2 (or a bound on it, as the integrator keeps).
   bool needsRebuild(double maxDisplacement2, const LeesEdwardsBox& box) const;
+  // The largest |D|^2 since the build, with particle i at (x(i), y(i)) in the cell and s's
+  // unwrapped coordinates (the integrator's positions may be in its records); infinite before
+  // a build.
+  template <class X, class Y>
+  double maxDisplacement2(const ParticleState& s, const LeesEdwardsBox& box, X x, Y y) const {
+    const std::size_t n = s.size();
+    if (!valid_ || refX_.size() != n) return std::numeric_limits<double>::infinity();
+    const double strain = strainSinceBuild(box), halfLength = 0.5 * box.length();
+    const int threads = engineThreads(n);
+    std::vector<ThreadResult> largest(static_cast<std::size_t>(threads));
+    forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+      double maxD2 = 0.0;
+      for (std::size_t i = begin; i < end; ++i) {
+        maxD2 = std::max(maxD2, offFlowDisplacement2(x(i) + s.unwrapX[i], y(i) + s.unwrapY[i],
+                                                     refX_[i], refY_[i], strain, halfLength));
+      }
+      largest[t].value = maxD2;
+    });
+    double maxD2 = 0.0;
+    for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
+    return maxD2;
+  }
   // The reference positions of the last build in the unwrapped coordinates (x + unwrapX,
   // y + unwrapY), for the integrator's measure of D; null before a build.
   const double* referenceX() const { return valid_ ? refX_.data() : nullptr; }

@@ -246,31 +246,16 @@ bool Simulation::listNeedsRebuild(double maxPeculiar2) {
 }
 
 double Simulation::maxDisplacement2() const {
-  const std::size_t n = state_.size();
-  if (list_.referenceX() == nullptr || list_.referenceSize() != n) {
-    return std::numeric_limits<double>::infinity();  // before the first build
+  // (inside advance() the positions are in the records)
+  if (recordsCurrent_ && !stateCurrent_) {
+    const double* records = pairBuffer_.records();
+    return list_.maxDisplacement2(
+        state_, box_, [&](std::size_t i) { return records[4 * i]; },
+        [&](std::size_t i) { return records[4 * i + 1]; });
   }
-  const double* refX = list_.referenceX();
-  const double* refY = list_.referenceY();
-  const double* records = pairBuffer_.records();
-  const auto& s = state_;
-  const bool fromRecords = recordsCurrent_ && !stateCurrent_;
-  const double strain = list_.strainSinceBuild(box_), halfLength = 0.5 * box_.length();
-  const int threads = engineThreads(n);
-  std::vector<ThreadResult> largest(static_cast<std::size_t>(threads));
-  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
-    double maxD2 = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double x = fromRecords ? records[4 * i] : s.x[i];
-      const double y = fromRecords ? records[4 * i + 1] : s.y[i];
-      maxD2 = std::max(maxD2, offFlowDisplacement2(x + s.unwrapX[i], y + s.unwrapY[i], refX[i],
-                                                   refY[i], strain, halfLength));
-    }
-    largest[t].value = maxD2;
-  });
-  double maxD2 = 0.0;
-  for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
-  return maxD2;
+  return list_.maxDisplacement2(
+      state_, box_, [&](std::size_t i) { return state_.x[i]; },
+      [&](std::size_t i) { return state_.y[i]; });
 }
 
 void Simulation::checkFinite() {
