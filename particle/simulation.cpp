@@ -102,9 +102,8 @@ void Simulation::packRecords() {
   }
   recordsCurrent_ = true;
   kickPending_ = false;
-  // the state may have changed in any way since the records were last current
+  // the unwrapped y may have changed (a reorder, mutableState) since the records were current
   rebuildImageBits();
-  displacementBound_ = std::numeric_limits<double>::infinity();
 }
 
 void Simulation::computeForces(bool sample) {

@@ -60,6 +60,8 @@ class Simulation {
   const ParticleState& state() const { return state_; }
   ParticleState& mutableState() {  // the next step re-reads the state
     recordsCurrent_ = false;
+    // the positions may change in any way: the next list check measures D
+    displacementBound_ = std::numeric_limits<double>::infinity();
     return state_;
   }
   const LeesEdwardsBox& box() const { return box_; }
