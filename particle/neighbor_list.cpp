@@ -10,8 +10,42 @@
 namespace rheoband::particle {
 
 namespace {
-double maxDiameter(const ParticleState& s) {
-  return s.size() == 0 ? 1.0 : *std::max_element(s.diameter.begin(), s.diameter.end());
+// The smallest and largest diameter, and whether every particle has one of the two.
+struct DiameterRange {
+  double small = 1.0, large = 1.0;
+  bool twoSizes = true;
+};
+DiameterRange diameterRange(const ParticleState& s) {
+  const std::size_t n = s.size();
+  if (n == 0) return {};
+  struct alignas(64) Part {
+    double small, large;
+  };
+  const int threads = engineThreads(n);
+  std::vector<Part> parts(static_cast<std::size_t>(threads));
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    Part p{s.diameter[begin], s.diameter[begin]};
+    for (std::size_t i = begin; i < end; ++i) {
+      p.small = std::min(p.small, s.diameter[i]);
+      p.large = std::max(p.large, s.diameter[i]);
+    }
+    parts[t] = p;
+  });
+  DiameterRange r{parts[0].small, parts[0].large, true};
+  for (const Part& p : parts) {
+    r.small = std::min(r.small, p.small);
+    r.large = std::max(r.large, p.large);
+  }
+  std::vector<ThreadResult> other(static_cast<std::size_t>(threads));
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    int found = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      found |= static_cast<int>(s.diameter[i] != r.small && s.diameter[i] != r.large);
+    }
+    other[t].flag = found;
+  });
+  r.twoSizes = std::none_of(other.begin(), other.end(), [](const ThreadResult& o) { return o.flag != 0; });
+  return r;
 }
 }  // namespace
 
@@ -38,7 +72,7 @@ double NeighborList::strainSinceBuild(const LeesEdwardsBox& box) const {
 
 void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box) {
   const double length = box.length();
-  const double rList = maxDiameter(s) * cutoffFactor_ + skin_;
+  const double rList = diameters_.large * cutoffFactor_ + skin_;
   // |tilt| <= 1/2, so a lab distance r spans at most r sqrt(1 + 1/4) in the sheared coordinate.
   cellsX_ = static_cast<int>(length / (rList * std::sqrt(1.25)));
   cellsY_ = static_cast<int>(length / rList);
@@ -62,24 +96,46 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
     cellOf_[i] = cy * cellsX_ + cx;
   }
   });
-  // counting sort: deterministic, O(N)
+  // Counting sort, deterministic and stable (a cell's particles in increasing index), in
+  // parallel: thread t counts its particles per cell, and its particles of cell c go after those
+  // of cell c of the threads before it.
   const std::size_t cells = static_cast<std::size_t>(cellsX_) * cellsY_;
-  cellStart_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
-  for (std::size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  const int threads = engineThreads(n);
+  const auto teams = static_cast<std::size_t>(threads);
+  threadCellCount_.assign(teams * cells, 0);
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    std::int32_t* count = threadCellCount_.data() + t * cells;
+    for (std::size_t i = begin; i < end; ++i) ++count[cellOf_[i]];
+  });
+  cellStart_.resize(cells + 1);
+  std::int32_t total = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    cellStart_[c] = total;
+    for (std::size_t t = 0; t < teams; ++t) {  // the count becomes the thread's first slot
+      std::int32_t& count = threadCellCount_[t * cells + c];
+      const std::int32_t slots = count;
+      count = total;
+      total += slots;
+    }
+  }
+  cellStart_[cells] = total;
   cellParticles_.resize(n);
-  std::vector<std::int32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    std::int32_t* slot = threadCellCount_.data() + t * cells;
+    for (std::size_t i = begin; i < end; ++i) cellParticles_[slot[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+  });
   // the candidates' positions and diameters in cell order: the pair search reads them contiguously
   cellX_.resize(n);
   cellY_.resize(n);
   cellD_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto j = static_cast<std::size_t>(cellParticles_[k]);
-    cellX_[k] = s.x[j];
-    cellY_[k] = s.y[j];
-    cellD_[k] = s.diameter[j];
-  }
+  forEachRange(threads, n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto j = static_cast<std::size_t>(cellParticles_[k]);
+      cellX_[k] = s.x[j];
+      cellY_[k] = s.y[j];
+      cellD_[k] = s.diameter[j];
+    }
+  });
 }
 
 void NeighborList::reorderByCell(ParticleState& s) {
@@ -100,6 +156,9 @@ void NeighborList::reorderByCell(ParticleState& s) {
 
 void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reorder) {
   const std::size_t n = s.size();
+  const DiameterRange diameters = diameterRange(s);
+  diameters_ = {diameters.small, diameters.large};
+  twoSizes_ = diameters.twoSizes;
   buildCells(s, box);
   if (reorder) {
     reorderByCell(s);
@@ -233,22 +292,47 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
                            [](const ThreadResult& r) { return r.flag != 0; });
     if (overflow) stride_ *= 2;
   }
+  // The rows' starts, a prefix sum in two levels: each thread's pairs, then its range's sums
+  // from its offset. Also the longest row.
+  struct alignas(64) RangePairs {
+    std::size_t pairs = 0;
+    std::int32_t longest = 0;
+  };
+  std::vector<RangePairs> ranges(static_cast<std::size_t>(threads));
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    RangePairs r;
+    for (std::size_t i = begin; i < end; ++i) {
+      r.pairs += static_cast<std::size_t>(counts_[i]);
+      r.longest = std::max(r.longest, counts_[i]);
+    }
+    ranges[t] = r;
+  });
   pairStart_.resize(n + 1);
-  pairStart_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) pairStart_[i + 1] = pairStart_[i] + static_cast<std::size_t>(counts_[i]);
-  const std::size_t pairs = pairStart_[n];
+  std::size_t pairs = 0;
+  maxPairs_ = 0;
+  for (RangePairs& r : ranges) {
+    const std::size_t count = r.pairs;
+    r.pairs = pairs;  // now the range's first pair
+    pairs += count;
+    maxPairs_ = std::max(maxPairs_, r.longest);
+  }
+  forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    std::size_t start = ranges[t].pairs;
+    for (std::size_t i = begin; i < end; ++i) {
+      pairStart_[i] = start;
+      start += static_cast<std::size_t>(counts_[i]);
+    }
+  });
+  pairStart_[n] = pairs;
   pairFirst_.resize(pairs);
   pairSecond_.resize(pairs);
   pairDiameter_.resize(pairs);
-  maxPairs_ = n == 0 ? 0 : *std::max_element(counts_.begin(), counts_.end());
   // two sizes (the model's bidisperse disks): a code 2 c_i + c_j per pair, c = 1 for the larger
-  const double small = n == 0 ? 1.0 : *std::min_element(s.diameter.begin(), s.diameter.end());
-  const double large = maxDiameter(s);
-  twoSizes_ = std::all_of(s.diameter.begin(), s.diameter.end(),
-                          [&](double d) { return d == small || d == large; });
+  const double small = diameters_.small, large = diameters_.large;
   codeDiameter_ = {0.5 * (small + small), 0.5 * (small + large), 0.5 * (large + small),
                    0.5 * (large + large)};
-  pairCode_.assign(pairs + 8, 0);  // 8 spare: the kernel loads whole vectors of codes
+  pairCode_.resize(pairs + 8);  // 8 spare: the kernel loads whole vectors of codes
+  std::fill(pairCode_.end() - 8, pairCode_.end(), std::uint8_t{0});
   forEachRange(threads, n, [&](std::size_t, std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const std::int32_t* in = &scratch_[i * stride_];
@@ -268,7 +352,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
 std::size_t NeighborList::memoryBytes() const {
   return pairStart_.capacity() * sizeof(std::size_t) +
          (scratch_.capacity() + counts_.capacity() + pairFirst_.capacity() +
-          pairSecond_.capacity() + cellOf_.capacity() +
+          pairSecond_.capacity() + cellOf_.capacity() + threadCellCount_.capacity() +
           cellParticles_.capacity() + cellStart_.capacity()) * sizeof(std::int32_t) +
          (refX_.capacity() + refY_.capacity() + pairDiameter_.capacity() +
           cellX_.capacity() + cellY_.capacity() + cellD_.capacity()) *

@@ -117,6 +117,9 @@ class NeighborList {
   std::vector<std::uint8_t> pairCode_;
   std::array<double, 4> codeDiameter_{};
   bool twoSizes_ = false;
+  struct {
+    double small = 1.0, large = 1.0;
+  } diameters_;  // of the last build
   // reference positions (unwrapped) and image offset of the last build
   std::vector<double> refX_, refY_;
   double refOffset_ = 0.0;
@@ -126,6 +129,7 @@ class NeighborList {
   // cells in the sheared frame: s = x - t y (t = wrapped offset / L), wrapped into [0, L)
   int cellsX_ = 0, cellsY_ = 0;
   std::vector<std::int32_t> cellOf_, cellStart_, cellParticles_;
+  std::vector<std::int32_t> threadCellCount_;  // per thread and cell: count, then first slot
   std::vector<double> cellX_, cellY_, cellD_;  // x, y, diameter of cellParticles_[k]
 };
 

@@ -70,18 +70,22 @@ void Simulation::syncState() {
   const double* __restrict records = pairBuffer_.records();
   const double* __restrict force = pairBuffer_.force.data();
   const double halfKick = kickPending_ ? 0.5 * integrator_.dt : 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    s.x[i] = records[4 * i];
-    s.y[i] = records[4 * i + 1];
-    s.vx[i] = records[4 * i + 2];
-    s.vy[i] = records[4 * i + 3];
-    s.fx[i] = force[2 * i];
-    s.fy[i] = force[2 * i + 1];
-    if (kickPending_) {  // the closing kick the next drift would apply first
-      s.vx[i] += halfKick * s.fx[i];
-      s.vy[i] += halfKick * s.fy[i];
+  const bool kick = kickPending_;
+  // in parallel: on two threads most records are still in the cache of the core that drifted them
+  forEachRange(engineThreads(n), n, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      s.x[i] = records[4 * i];
+      s.y[i] = records[4 * i + 1];
+      s.vx[i] = records[4 * i + 2];
+      s.vy[i] = records[4 * i + 3];
+      s.fx[i] = force[2 * i];
+      s.fy[i] = force[2 * i + 1];
+      if (kick) {  // the closing kick the next drift would apply first
+        s.vx[i] += halfKick * s.fx[i];
+        s.vy[i] += halfKick * s.fy[i];
+      }
     }
-  }
+  });
   stateCurrent_ = true;
 }
 
