@@ -8,9 +8,12 @@
 #include <random>
 #include <set>
 
+#include <omp.h>
+
 #include "particle/initial_state.hpp"
 #include "particle/neighbor_list.hpp"
 #include "particle/simulation.hpp"
+#include "particle/threads.hpp"
 
 using namespace rheoband::particle;
 
@@ -120,6 +123,52 @@ TEST(NeighborList, HoldsAllPairsAtManyStrainsAndWhileTheRuleKeepsIt) {
       EXPECT_GT(close, s.size());
     }
   }
+}
+
+// The build's loops run on the thread team (the cells' counting sort among them): on 1, 2 and 13
+// threads it gives the same reordered particles and the same list, array for array. Fails if
+// the sort is not stable across the threads' ranges (the order of a cell's particles then
+// depends on the thread count).
+TEST(NeighborList, ABuildOnManyThreadsIsTheOneThreadBuild) {
+  SystemParams p;
+  p.n = 1500;
+  p.phi = 0.8;
+  p.seed = 3;
+  const ParticleState start = randomState(p);
+  LeesEdwardsBox box(boxLength(p));
+  box.setStrain(0.37);
+  threadGrain() = 1;
+  auto build = [&](int threads, ParticleState& s) {
+    omp_set_num_threads(threads);
+    NeighborList list(1.04, 0.3);
+    ParticleState moved = start;
+    list.build(moved, box, true);  // with the reorder by cell
+    // a second build of the reordered state, after the particles moved off their cells
+    LeesEdwardsBox later = box;
+    moveWithTheFlow(moved, later, 0.05, 0.2, 11);
+    list.build(moved, later, false);
+    s = moved;
+    return list;
+  };
+  ParticleState one, two, many;
+  const NeighborList a = build(1, one), b = build(2, two), c = build(13, many);
+  omp_set_num_threads(2);
+  threadGrain() = 8192;
+  for (const auto* other : {&two, &many}) {
+    ASSERT_EQ(one.id, other->id);
+    ASSERT_EQ(one.x, other->x);
+  }
+  for (const NeighborList* other : {&b, &c}) {
+    ASSERT_EQ(a.pairCount(), other->pairCount());
+    ASSERT_EQ(a.maxPairsPerParticle(), other->maxPairsPerParticle());
+    for (std::size_t i = 0; i <= one.size(); ++i) ASSERT_EQ(a.pairStart(i), other->pairStart(i)) << i;
+    for (std::size_t q = 0; q < a.pairCount(); ++q) {
+      ASSERT_EQ(a.pairFirst()[q], other->pairFirst()[q]) << q;
+      ASSERT_EQ(a.pairSecond()[q], other->pairSecond()[q]) << q;
+      ASSERT_EQ(a.pairCode()[q], other->pairCode()[q]) << q;
+    }
+  }
+  EXPECT_GT(a.pairCount(), one.size());
 }
 
 // The rule's terms, each at its threshold: the strain of the flow alone (a particle moving with
