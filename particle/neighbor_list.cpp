@@ -9,15 +9,9 @@
 
 namespace rheoband::particle {
 
-namespace {
-// The smallest and largest diameter, and whether every particle has one of the two.
-struct DiameterRange {
-  double small = 1.0, large = 1.0;
-  bool twoSizes = true;
-};
-DiameterRange diameterRange(const ParticleState& s) {
+NeighborList::DiameterRange NeighborList::diameterRange(const ParticleState& s) {
   const std::size_t n = s.size();
-  if (n == 0) return {};
+  if (n == 0) return {1.0, 1.0, true};
   struct alignas(64) Part {
     double small, large;
   };
@@ -47,7 +41,6 @@ DiameterRange diameterRange(const ParticleState& s) {
   r.twoSizes = std::none_of(other.begin(), other.end(), [](const ThreadResult& o) { return o.flag != 0; });
   return r;
 }
-}  // namespace
 
 bool NeighborList::needsRebuild(const ParticleState& s, const LeesEdwardsBox& box) const {
   return needsRebuild(
@@ -156,9 +149,7 @@ void NeighborList::reorderByCell(ParticleState& s) {
 
 void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reorder) {
   const std::size_t n = s.size();
-  const DiameterRange diameters = diameterRange(s);
-  diameters_ = {diameters.small, diameters.large};
-  twoSizes_ = diameters.twoSizes;
+  diameters_ = diameterRange(s);
   buildCells(s, box);
   if (reorder) {
     reorderByCell(s);

@@ -94,7 +94,7 @@ class NeighborList {
   const double* pairDiameter() const { return pairDiameter_.data(); }
   // With two particle sizes, d_ij of pair p is pairCodeDiameters()[pairCode()[p]] (same bits):
   // one byte per pair instead of eight for the packed kernel. Null otherwise.
-  const std::uint8_t* pairCode() const { return twoSizes_ ? pairCode_.data() : nullptr; }
+  const std::uint8_t* pairCode() const { return diameters_.twoSizes ? pairCode_.data() : nullptr; }
   const double* pairCodeDiameters() const { return codeDiameter_.data(); }
   std::int32_t maxPairsPerParticle() const { return maxPairs_; }
   long long builds() const { return builds_; }
@@ -116,10 +116,14 @@ class NeighborList {
   std::vector<double> pairDiameter_;
   std::vector<std::uint8_t> pairCode_;
   std::array<double, 4> codeDiameter_{};
-  bool twoSizes_ = false;
-  struct {
+  // The smallest and largest diameter at the last build, and whether every particle has one of
+  // the two.
+  struct DiameterRange {
     double small = 1.0, large = 1.0;
-  } diameters_;  // of the last build
+    bool twoSizes = false;
+  };
+  static DiameterRange diameterRange(const ParticleState& s);
+  DiameterRange diameters_;
   // reference positions (unwrapped) and image offset of the last build
   std::vector<double> refX_, refY_;
   double refOffset_ = 0.0;
