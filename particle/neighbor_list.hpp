@@ -22,8 +22,8 @@
 // (Simulation::listNeedsRebuild). When the list is rebuilt does not change the forces.
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "particle/box.hpp"
@@ -73,11 +73,6 @@ class NeighborList {
     for (const ThreadResult& r : largest) maxD2 = std::max(maxD2, r.value);
     return maxD2;
   }
-  // The reference positions of the last build in the unwrapped coordinates (x + unwrapX,
-  // y + unwrapY), for the integrator's measure of D; null before a build.
-  const double* referenceX() const { return valid_ ? refX_.data() : nullptr; }
-  const double* referenceY() const { return valid_ ? refY_.data() : nullptr; }
-  std::size_t referenceSize() const { return refX_.size(); }
   // Gamma of the rebuild rule: the strain by which the box moved since the build.
   double strainSinceBuild(const LeesEdwardsBox& box) const;
   // Builds the list; reorders the particle arrays by cell first when `reorder` is true.

@@ -227,16 +227,9 @@ TEST(NeighborList, TheIntegratorsDisplacementBoundHoldsTheMeasuredDisplacement) 
   int compared = 0;
   for (int k = 0; k < 1500; ++k) {
     sim.step(false);
-    const NeighborList& list = sim.neighborList();
     const ParticleState& s = sim.state();
-    const double strain = list.strainSinceBuild(sim.box()), half = 0.5 * sim.box().length();
-    double measured2 = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      measured2 = std::max(measured2,
-                           offFlowDisplacement2(s.x[i] + s.unwrapX[i], s.y[i] + s.unwrapY[i],
-                                                list.referenceX()[i], list.referenceY()[i],
-                                                strain, half));
-    }
+    const double measured2 = sim.neighborList().maxDisplacement2(
+        s, sim.box(), [&](std::size_t i) { return s.x[i]; }, [&](std::size_t i) { return s.y[i]; });
     if (!std::isfinite(sim.displacementBound())) continue;  // unknown: the next step measures
     ASSERT_GE(sim.displacementBound() * (1.0 + 1e-12), std::sqrt(measured2)) << "step " << k;
     ++compared;
