@@ -5,14 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <chrono>
-#include <filesystem>
-#include <cstdio>
-#include <sstream>
-#include <string>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <set>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
