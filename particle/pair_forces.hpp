@@ -355,15 +355,16 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         // only the pairs inside the cutoff are computed and added: the others add exact zeros.
         // Nothing has been added to the chunk's particles yet (their partners of higher index
         // added to themselves; those of lower index come later), so they start from zero, and
-        // walking the near pairs backwards gives every particle the one-thread order.
+        // the near pairs, in decreasing list order, give every particle the one-thread order.
+        // (Every stream of the chunk is walked backwards: see selectNearPairs.)
         out.reserveNear(p1 - p0);
         const std::size_t near = selectNearPairs(records, in, p0, p1, pairs, out);
         minXOut = std::min(minXOut, nearPairForces(potential, fp.damping, near, out));
-        std::fill(force + 2 * i0, force + 2 * i1, 0.0);
+        for (std::size_t k = 2 * i1; k-- > 2 * i0;) force[k] = 0.0;
         const double* __restrict nearForce = out.force.data();
         const std::int32_t* __restrict nearPair = out.nearPair.data();
         const std::int32_t* __restrict first = list.pairFirst();
-        for (std::size_t c = near; c-- > 0;) {
+        for (std::size_t c = 0; c < near; ++c) {
           const Vec2 f = load2(nearForce + 2 * c);
           const auto p = static_cast<std::size_t>(nearPair[c]);
           const auto i = static_cast<std::size_t>(first[p]);

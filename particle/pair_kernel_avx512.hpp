@@ -33,10 +33,14 @@ inline __m512d forceSimd(const SoftAttraction& pot, __m512d x, __m512d invD) {
   return _mm512_mask_blend_pd(near, attractive, repulsive);
 }
 
-// Eight records (x, y, vx, vy) at rec + 4 idx[l], as four vectors of the eight lanes.
+// Eight records (x, y, vx, vy) at rec + 4 idx[l], as four vectors of the eight lanes; with
+// kReversed, lane l holds the record of idx[7 - l].
+template <bool kReversed = false>
 inline void loadRecords(const double* rec, const std::int32_t* idx, __m512d& x, __m512d& y,
                         __m512d& vx, __m512d& vy) {
-  auto row = [&](int l) { return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[l])); };
+  auto row = [&](int l) {
+    return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[kReversed ? 7 - l : l]));
+  };
   auto both = [&](int lo, int hi) {  // row lo in lanes 0-3, row hi in lanes 4-7
     return _mm512_insertf64x4(_mm512_castpd256_pd512(row(lo)), row(hi), 1);
   };
@@ -55,9 +59,13 @@ inline void loadRecords(const double* rec, const std::int32_t* idx, __m512d& x, 
 
 // Pass 1 of the packed kernel: the pairs [begin, end) of the half list that lie inside the
 // cutoff (about a third of the listed ones at the benchmark's state point) go to the chunk's
-// near list, in list order: pair index, separation (minimum image) and relative velocity
-// (image jump included). Returns their count. rec: the records of all particles, 32-byte
-// aligned; pairCount: the length of the whole list (the last vector may not read past it).
+// near list in decreasing list order: pair index, separation (minimum image) and relative
+// velocity (image jump included). Returns their count. rec: the records of all particles,
+// 32-byte aligned; pairCount: the length of the whole list (the last vector may not read past
+// it). The pairs are read backwards, eight at a time, with the lanes reversed (lane l holds
+// pair p + 7 - l): the force pass walks the list backwards chunk by chunk, and a walk that is
+// backwards inside each chunk too streams from memory at about twice the rate of one that goes
+// forwards inside backward chunks (bench/particle/bench_memory, docs/benchmarks.md).
 template <class Input, class Chunk>
 std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begin, std::size_t end,
                             std::size_t pairCount, Chunk& out) {
@@ -68,7 +76,8 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
   const __m512d codeDiameter =
       codes != nullptr ? _mm512_maskz_loadu_pd(0x0f, in.codeDiameter) : _mm512_setzero_pd();
   const __m512d jump = _mm512_set1_pd(in.jump);
-  const __m256i lane = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
+  const __m256i lane = _mm256_set_epi32(0, 1, 2, 3, 4, 5, 6, 7);  // pair p + 7 - l in lane l
+  const __m512i reverse = _mm512_set_epi64(0, 1, 2, 3, 4, 5, 6, 7);
   std::int32_t* __restrict nearPair = out.nearPair.data();
   double* __restrict nearDx = out.nearDx.data();
   double* __restrict nearDy = out.nearDy.data();
@@ -76,9 +85,11 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
   double* __restrict nearDvy = out.nearDvy.data();
   double* __restrict nearD = out.nearD.data();
   std::size_t count = 0;
-  for (std::size_t p = begin; p < end; p += 8) {
+  if (end <= begin) return 0;
+  // the vectors start at begin + 8 k, as in a forward walk; the last one may be partial
+  for (std::size_t p = begin + (end - 1 - begin) / 8 * 8;; p -= 8) {
     const auto lanes = static_cast<unsigned>(std::min<std::size_t>(8, end - p));
-    const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
+    const auto active = static_cast<__mmask8>(0xffu << (8 - lanes));  // lanes 8 - lanes .. 7
     const std::int32_t* ii = in.first + p;
     const std::int32_t* jj = in.second + p;
     alignas(32) std::int32_t iiLast[8], jjLast[8];
@@ -91,33 +102,38 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
       jj = jjLast;
     }
     __m512d xi, yi, vxi, vyi, xj, yj, vxj, vyj;
-    loadRecords(rec, ii, xi, yi, vxi, vyi);
-    loadRecords(rec, jj, xj, yj, vxj, vyj);
+    loadRecords<true>(rec, ii, xi, yi, vxi, vyi);
+    loadRecords<true>(rec, jj, xj, yj, vxj, vyj);
     const __m512d dij =
         codes != nullptr
             ? _mm512_permutexvar_pd(
-                  _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(codes + p))),
+                  _mm512_permutexvar_epi64(reverse, _mm512_cvtepu8_epi64(_mm_loadl_epi64(
+                                                        reinterpret_cast<const __m128i*>(codes + p)))),
                   codeDiameter)
-            : _mm512_maskz_loadu_pd(active, in.pairDiameter + p);
+            : _mm512_permutexvar_pd(
+                  reverse, _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << lanes) - 1u),
+                                                 in.pairDiameter + p));
     __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj);
     const __m512d shiftY = image.apply(dx, dy);
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d rc = _mm512_mul_pd(cut, dij);
     const __mmask8 inside = _mm512_mask_cmp_pd_mask(active, r2, _mm512_mul_pd(rc, rc), _CMP_LT_OQ);
-    if (inside == 0) continue;
-    const __m512d dvx = _mm512_sub_pd(_mm512_sub_pd(vxi, vxj), _mm512_mul_pd(shiftY, jump));
-    const __m512d dvy = _mm512_sub_pd(vyi, vyj);
-    // compress in registers, then store whole vectors (the arrays have 8 spare slots)
-    _mm512_storeu_pd(nearDx + count, _mm512_maskz_compress_pd(inside, dx));
-    _mm512_storeu_pd(nearDy + count, _mm512_maskz_compress_pd(inside, dy));
-    _mm512_storeu_pd(nearDvx + count, _mm512_maskz_compress_pd(inside, dvx));
-    _mm512_storeu_pd(nearDvy + count, _mm512_maskz_compress_pd(inside, dvy));
-    _mm512_storeu_pd(nearD + count, _mm512_maskz_compress_pd(inside, dij));
-    const __m256i pairIndex =
-        _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(p)), lane);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(nearPair + count),
-                        _mm256_maskz_compress_epi32(inside, pairIndex));
-    count += static_cast<std::size_t>(__builtin_popcount(inside));
+    if (inside != 0) {
+      const __m512d dvx = _mm512_sub_pd(_mm512_sub_pd(vxi, vxj), _mm512_mul_pd(shiftY, jump));
+      const __m512d dvy = _mm512_sub_pd(vyi, vyj);
+      // compress in registers, then store whole vectors (the arrays have 8 spare slots)
+      _mm512_storeu_pd(nearDx + count, _mm512_maskz_compress_pd(inside, dx));
+      _mm512_storeu_pd(nearDy + count, _mm512_maskz_compress_pd(inside, dy));
+      _mm512_storeu_pd(nearDvx + count, _mm512_maskz_compress_pd(inside, dvx));
+      _mm512_storeu_pd(nearDvy + count, _mm512_maskz_compress_pd(inside, dvy));
+      _mm512_storeu_pd(nearD + count, _mm512_maskz_compress_pd(inside, dij));
+      const __m256i pairIndex =
+          _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(p)), lane);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(nearPair + count),
+                          _mm256_maskz_compress_epi32(inside, pairIndex));
+      count += static_cast<std::size_t>(__builtin_popcount(inside));
+    }
+    if (p == begin) break;
   }
   return count;
 }
