@@ -356,11 +356,10 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
         // Nothing has been added to the chunk's particles yet (their partners of higher index
         // added to themselves; those of lower index come later), so they start from zero, and
         // the near pairs, in decreasing list order, give every particle the one-thread order.
-        // (Every stream of the chunk is walked backwards: see selectNearPairs.)
         out.reserveNear(p1 - p0);
         const std::size_t near = selectNearPairs(records, in, p0, p1, pairs, out);
         minXOut = std::min(minXOut, nearPairForces(potential, fp.damping, near, out));
-        for (std::size_t k = 2 * i1; k-- > 2 * i0;) force[k] = 0.0;
+        std::fill(force + 2 * i0, force + 2 * i1, 0.0);
         const double* __restrict nearForce = out.force.data();
         const std::int32_t* __restrict nearPair = out.nearPair.data();
         const std::int32_t* __restrict first = list.pairFirst();

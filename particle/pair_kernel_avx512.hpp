@@ -33,13 +33,12 @@ inline __m512d forceSimd(const SoftAttraction& pot, __m512d x, __m512d invD) {
   return _mm512_mask_blend_pd(near, attractive, repulsive);
 }
 
-// Eight records (x, y, vx, vy) at rec + 4 idx[l], as four vectors of the eight lanes; with
-// kReversed, lane l holds the record of idx[7 - l].
-template <bool kReversed = false>
-inline void loadRecords(const double* rec, const std::int32_t* idx, __m512d& x, __m512d& y,
-                        __m512d& vx, __m512d& vy) {
+// Eight records (x, y, vx, vy) at rec + 4 idx[7 - l], as four vectors of the eight lanes l
+// (reversed: selectNearPairs walks backwards).
+inline void loadRecordsReversed(const double* rec, const std::int32_t* idx, __m512d& x,
+                                __m512d& y, __m512d& vx, __m512d& vy) {
   auto row = [&](int l) {
-    return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[kReversed ? 7 - l : l]));
+    return _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[7 - l]));
   };
   auto both = [&](int lo, int hi) {  // row lo in lanes 0-3, row hi in lanes 4-7
     return _mm512_insertf64x4(_mm512_castpd256_pd512(row(lo)), row(hi), 1);
@@ -102,17 +101,18 @@ std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begi
       jj = jjLast;
     }
     __m512d xi, yi, vxi, vyi, xj, yj, vxj, vyj;
-    loadRecords<true>(rec, ii, xi, yi, vxi, vyi);
-    loadRecords<true>(rec, jj, xj, yj, vxj, vyj);
+    loadRecordsReversed(rec, ii, xi, yi, vxi, vyi);
+    loadRecordsReversed(rec, jj, xj, yj, vxj, vyj);
+    const auto listed = static_cast<__mmask8>((1u << lanes) - 1u);  // in list order
     const __m512d dij =
         codes != nullptr
             ? _mm512_permutexvar_pd(
-                  _mm512_permutexvar_epi64(reverse, _mm512_cvtepu8_epi64(_mm_loadl_epi64(
-                                                        reinterpret_cast<const __m128i*>(codes + p)))),
+                  _mm512_permutexvar_epi64(
+                      reverse, _mm512_cvtepu8_epi64(_mm_loadl_epi64(
+                                   reinterpret_cast<const __m128i*>(codes + p)))),
                   codeDiameter)
-            : _mm512_permutexvar_pd(
-                  reverse, _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << lanes) - 1u),
-                                                 in.pairDiameter + p));
+            : _mm512_permutexvar_pd(reverse,
+                                    _mm512_maskz_loadu_pd(listed, in.pairDiameter + p));
     __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj);
     const __m512d shiftY = image.apply(dx, dy);
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
