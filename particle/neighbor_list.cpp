@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "particle/box_simd.hpp"
 #include "particle/thread_team.hpp"
@@ -18,7 +19,7 @@ NeighborList::DiameterRange NeighborList::diameterRange(const ParticleState& s) 
   const int threads = engineThreads(n);
   std::vector<Part> parts(static_cast<std::size_t>(threads));
   forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
-    Part p{s.diameter[begin], s.diameter[begin]};
+    Part p{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (std::size_t i = begin; i < end; ++i) {
       p.small = std::min(p.small, s.diameter[i]);
       p.large = std::max(p.large, s.diameter[i]);
@@ -38,7 +39,8 @@ NeighborList::DiameterRange NeighborList::diameterRange(const ParticleState& s) 
     }
     other[t].flag = found;
   });
-  r.twoSizes = std::none_of(other.begin(), other.end(), [](const ThreadResult& o) { return o.flag != 0; });
+  r.twoSizes = std::none_of(other.begin(), other.end(),
+                            [](const ThreadResult& o) { return o.flag != 0; });
   return r;
 }
 
@@ -115,7 +117,9 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   cellParticles_.resize(n);
   forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
     std::int32_t* slot = threadCellCount_.data() + t * cells;
-    for (std::size_t i = begin; i < end; ++i) cellParticles_[slot[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+    for (std::size_t i = begin; i < end; ++i) {
+      cellParticles_[slot[cellOf_[i]]++] = static_cast<std::int32_t>(i);
+    }
   });
   // the candidates' positions and diameters in cell order: the pair search reads them contiguously
   cellX_.resize(n);

@@ -63,8 +63,8 @@ inline void loadRecordsReversed(const double* rec, const std::int32_t* idx, __m5
 // 32-byte aligned; pairCount: the length of the whole list (the last vector may not read past
 // it). The pairs are read backwards, eight at a time, with the lanes reversed (lane l holds
 // pair p + 7 - l): the force pass walks the list backwards chunk by chunk, and a walk that is
-// backwards inside each chunk too streams from memory at about twice the rate of one that goes
-// forwards inside backward chunks (bench/particle/bench_memory, docs/benchmarks.md).
+// backwards inside each chunk too streams from memory at about three times the rate of one that
+// goes forwards inside backward chunks of 8 KB (bench/particle/bench_memory, docs/benchmarks.md).
 template <class Input, class Chunk>
 std::size_t selectNearPairs(const double* rec, const Input& in, std::size_t begin, std::size_t end,
                             std::size_t pairCount, Chunk& out) {
