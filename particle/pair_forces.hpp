@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "particle/box.hpp"
@@ -285,46 +286,73 @@ enum class ForceOutput { State, Buffer };
 // its second particle is exactly minus that on its first (every term flips sign exactly under
 // i <-> j), and a pair beyond the cutoff adds an exact zero, so the sums do not depend on the
 // thread count or on which pairs the list holds.
+// One evaluation of the pair forces, in three parts: prepare() on the caller (sizes the
+// buffers), run(t) on each thread t of the caller's team (with the pass's barriers), finish() on
+// the caller (the blow-up check and the rebalance of the ranges). computePairForces runs the
+// three; the integrator's team loop (Simulation::advance) runs run(t) inside its own team run,
+// a pass per step.
 template <class Potential, bool kSample, class Kernel = GenericKernel>
-PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
-                                  ParticleState& s, const LeesEdwardsBox& box,
-                                  const NeighborList& list, PairBuffer& buffer, PairSums* sums,
-                                  double halfKick = 0.0, bool recordsCurrent = false,
-                                  ForceOutput output = ForceOutput::State) {
-  constexpr double kBlowUpOverlap = 0.1;        // r / d_ij below which the run is declared broken
-  constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
-  const std::size_t n = s.size();
-  const std::size_t pairs = list.pairCount();
-  const PairKernelInput in{s.x.data(),
-                           s.y.data(),
-                           s.vx.data(),
-                           s.vy.data(),
-                           list.pairFirst(),
-                           list.pairSecond(),
-                           list.pairDiameter(),
-                           list.pairCode(),
-                           list.pairCodeDiameters(),
-                           box,
-                           potential.cutoff(),
-                           fp.damping,
-                           fp.rate * box.length()};
-  const int threads = engineThreads(n);
-  buffer.chunk.resize(static_cast<std::size_t>(threads));
-  buffer.halo.resize(static_cast<std::size_t>(threads));
-  buffer.haloTerms.resize(static_cast<std::size_t>(threads));
-  buffer.force.resize(2 * n);
-  double* forceData = buffer.force.data();
-  constexpr bool kPacked = Kernel::kPacked && !kSample;
-  double* records = kPacked ? buffer.records(n) : nullptr;
-  double minX = 1.0;
-  bool nonFinite = false;
-  // The passes run on the caller's thread team (particle/thread_team.hpp); one thread runs the
-  // body directly, and its barriers are no-ops.
-  ThreadRanges& ranges = buffer.ranges;
-  ranges.prepare(n, threads);
-  ThreadTeam& team = teamOfThisThread();
-  const auto nt = static_cast<std::size_t>(threads);
-  auto body = [&](std::size_t t) {
+class PairForcePass {
+ public:
+  PairForcePass(const Potential& potential, const ForceParams& fp, ParticleState& s,
+                const LeesEdwardsBox& box, const NeighborList& list, PairBuffer& buffer,
+                PairSums* sums, double halfKick, bool recordsCurrent, ForceOutput output)
+      : potential_(potential),
+        fp_(fp),
+        s_(s),
+        box_(box),
+        list_(list),
+        buffer_(buffer),
+        sums_(sums),
+        halfKick_(halfKick),
+        recordsCurrent_(recordsCurrent),
+        output_(output),
+        threads_(static_cast<std::size_t>(engineThreads(s.size()))) {}
+
+  void setBox(const LeesEdwardsBox& box) { box_ = box; }
+  std::size_t threads() const { return threads_; }
+
+  void prepare() {
+    const std::size_t n = s_.size();
+    buffer_.chunk.resize(threads_);
+    buffer_.halo.resize(threads_);
+    buffer_.haloTerms.resize(threads_);
+    buffer_.force.resize(2 * n);
+    if (kPacked) buffer_.records(n);
+    buffer_.ranges.prepare(n, static_cast<int>(threads_));
+    buffer_.results.assign(threads_, ThreadResult{0, 1.0});
+    team_ = &teamOfThisThread();
+  }
+
+  // The smallest r / d_ij of the pass (every thread's is final once the pass's halo barrier is
+  // passed).
+  double minSeparation() const {
+    double minX = 1.0;
+    for (std::size_t t = 0; t < threads_; ++t) minX = std::min(minX, buffer_.results[t].value);
+    return minX;
+  }
+
+  static constexpr double kBlowUpOverlap = 0.1;  // r / d_ij below which the run is declared broken
+
+  void run(std::size_t t) const {
+    constexpr std::size_t kChunkParticles = 256;  // a chunk's pair results stay in L1
+    const Potential& potential = potential_;
+    [[maybe_unused]] const ForceParams& fp = fp_;
+    ParticleState& s = s_;
+    const NeighborList& list = list_;
+    PairBuffer& buffer = buffer_;
+    PairSums* sums = sums_;
+    const double halfKick = halfKick_;
+    const bool recordsCurrent = recordsCurrent_;
+    const ForceOutput output = output_;
+    const std::size_t nt = threads_;
+    [[maybe_unused]] const std::size_t pairs = list.pairCount();
+    const PairKernelInput in = input();
+    double* forceData = buffer.force.data();
+    double* records = kPacked ? const_cast<double*>(std::as_const(buffer).records()) : nullptr;
+    ThreadRanges& ranges = buffer.ranges;
+    ThreadTeam& team = *team_;
+    buffer.results[t] = ThreadResult{0, 1.0};
     double& minXOut = buffer.results[t].value;
     bool nonFiniteOut = false;
     double* __restrict force = forceData;
@@ -448,34 +476,77 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
       }
     }
     buffer.results[t].flag = nonFiniteOut ? 1 : 0;
-  };
-  buffer.results.assign(nt, ThreadResult{0, 1.0});
-  team.run(threads, body);
-  for (const ThreadResult& r : buffer.results) {
-    minX = std::min(minX, r.value);
-    nonFinite = nonFinite || r.flag != 0;
   }
-  if (threads > 1) ranges.rebalance();
-  PairForceResult result;
-  result.nonFinite = nonFinite;
-  if (minX >= kBlowUpOverlap) return result;
-  // rare: name the lowest id among the particles of the offending pairs (the positions are in
-  // the records when the state was not read)
-  const bool fromRecords = kPacked;
-  auto px = [&](std::size_t i) { return fromRecords ? records[4 * i] : s.x[i]; };
-  auto py = [&](std::size_t i) { return fromRecords ? records[4 * i + 1] : s.y[i]; };
-  for (std::size_t p = 0; p < pairs; ++p) {
-    const auto i = static_cast<std::size_t>(list.pairFirst()[p]);
-    const auto j = static_cast<std::size_t>(list.pairSecond()[p]);
-    const auto mi = box.minimumImage(px(i) - px(j), py(i) - py(j));
-    const double x =
-        std::sqrt(mi.dx * mi.dx + mi.dy * mi.dy) / (0.5 * (s.diameter[i] + s.diameter[j]));
-    if (x < kBlowUpOverlap) {
-      const long long id = std::min(s.id[i], s.id[j]);
-      result.brokenId = result.brokenId < 0 ? id : std::min(result.brokenId, id);
+
+  PairForceResult finish(bool rebalance) {
+    const std::size_t pairs = list_.pairCount();
+    const ParticleState& s = s_;
+    const double* records = kPacked ? std::as_const(buffer_).records() : nullptr;
+    bool nonFinite = false;
+    for (const ThreadResult& r : buffer_.results) nonFinite = nonFinite || r.flag != 0;
+    const double minX = minSeparation();
+    if (rebalance && threads_ > 1) buffer_.ranges.rebalance();
+    const LeesEdwardsBox& box = box_;
+    const NeighborList& list = list_;
+    PairForceResult result;
+    result.nonFinite = nonFinite;
+    if (minX >= kBlowUpOverlap) return result;
+    // rare: name the lowest id among the particles of the offending pairs (the positions are in
+    // the records when the state was not read)
+    const bool fromRecords = kPacked;
+    auto px = [&](std::size_t i) { return fromRecords ? records[4 * i] : s.x[i]; };
+    auto py = [&](std::size_t i) { return fromRecords ? records[4 * i + 1] : s.y[i]; };
+    for (std::size_t p = 0; p < pairs; ++p) {
+      const auto i = static_cast<std::size_t>(list.pairFirst()[p]);
+      const auto j = static_cast<std::size_t>(list.pairSecond()[p]);
+      const auto mi = box.minimumImage(px(i) - px(j), py(i) - py(j));
+      const double x =
+          std::sqrt(mi.dx * mi.dx + mi.dy * mi.dy) / (0.5 * (s.diameter[i] + s.diameter[j]));
+      if (x < kBlowUpOverlap) {
+        const long long id = std::min(s.id[i], s.id[j]);
+        result.brokenId = result.brokenId < 0 ? id : std::min(result.brokenId, id);
+      }
     }
+    return result;
   }
-  return result;
+
+ private:
+  static constexpr bool kPacked = Kernel::kPacked && !kSample;
+  PairKernelInput input() const {
+    return {s_.x.data(),           s_.y.data(),
+            s_.vx.data(),          s_.vy.data(),
+            list_.pairFirst(),     list_.pairSecond(),
+            list_.pairDiameter(),  list_.pairCode(),
+            list_.pairCodeDiameters(), box_,
+            potential_.cutoff(),   fp_.damping,
+            fp_.rate * box_.length()};
+  }
+  Potential potential_;
+  ForceParams fp_;
+  ParticleState& s_;
+  LeesEdwardsBox box_;
+  const NeighborList& list_;
+  PairBuffer& buffer_;
+  PairSums* sums_;
+  double halfKick_;
+  bool recordsCurrent_;
+  ForceOutput output_;
+  std::size_t threads_;
+  ThreadTeam* team_ = nullptr;  // the caller's, set by prepare()
+};
+
+template <class Potential, bool kSample, class Kernel = GenericKernel>
+PairForceResult computePairForces(const Potential& potential, const ForceParams& fp,
+                                  ParticleState& s, const LeesEdwardsBox& box,
+                                  const NeighborList& list, PairBuffer& buffer, PairSums* sums,
+                                  double halfKick = 0.0, bool recordsCurrent = false,
+                                  ForceOutput output = ForceOutput::State) {
+  PairForcePass<Potential, kSample, Kernel> pass(potential, fp, s, box, list, buffer, sums,
+                                                 halfKick, recordsCurrent, output);
+  pass.prepare();
+  const auto threads = static_cast<int>(pass.threads());
+  teamOfThisThread().run(threads, [&](std::size_t t) { pass.run(t); });
+  return pass.finish(true);
 }
 
 }  // namespace rheoband::particle
