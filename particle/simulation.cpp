@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "particle/drift.hpp"
@@ -204,18 +206,21 @@ double Simulation::driftAndRemap() {
       setImageBit(i, awayFromCell(s.unwrapY[i], invLength));
     }
   }
-  if (escaped) {
-    syncState();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
-          std::max(std::abs(s.vx[i]), std::abs(s.vy[i])) * dt >= 0.5 * length) {
-        throw BlowUp(step_ + 1, s.id[i],
-                     "a particle moved more than half a box length in one step");
-      }
-    }
-    throw BlowUp(step_ + 1, -1, "a particle left the cell");
-  }
+  if (escaped) throwEscape();
   return maxPeculiar2;
+}
+
+void Simulation::throwEscape() {
+  syncState();
+  const auto& s = state_;
+  const double dt = integrator_.dt, length = box_.length();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s.vx[i]) || !std::isfinite(s.vy[i]) ||
+        std::max(std::abs(s.vx[i]), std::abs(s.vy[i])) * dt >= 0.5 * length) {
+      throw BlowUp(step_ + 1, s.id[i], "a particle moved more than half a box length in one step");
+    }
+  }
+  throw BlowUp(step_ + 1, -1, "a particle left the cell");
 }
 
 void Simulation::setImageBit(std::size_t i, bool away) {
@@ -286,8 +291,140 @@ void Simulation::step(bool sample) {
 }
 
 void Simulation::advance(long long steps) {
-  for (long long k = 0; k < steps; ++k) stepFast(false);
+  long long k = 0;
+  while (k < steps) {
+    // the steps before the next reorder (a step whose index is a multiple of kReorderSteps)
+    const long long clear = kReorderSteps - 1 - step_ % kReorderSteps;
+    if (!(FastestKernel::kPacked && recordsCurrent_ && clear > 0)) {
+      stepFast(false);
+      ++k;
+      continue;
+    }
+    const long long most = std::min(steps - k, clear);
+    const TeamSteps taken = system_.u > 0 ? teamSteps(SoftAttraction{system_.u}, most)
+                                          : teamSteps(HarmonicRepulsion{}, most);
+    k += taken.steps;
+    if (taken.stop == TeamStop::Check) {  // the rest of a step whose drift the team made
+      ++step_;
+      computeForces(false, listNeedsRebuild(taken.maxPeculiar2), 0.5 * integrator_.dt);
+      ++k;
+    }
+  }
   syncState();
+}
+
+template <class Potential>
+Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long long maxSteps) {
+  const double dt = integrator_.dt, half = 0.5 * dt;
+  const ForceParams fp{system_.damping, rate_};
+  PairForcePass<Potential, false, FastestKernel> shared(potential, fp, state_, box_, list_,
+                                                        pairBuffer_, nullptr, half, true,
+                                                        ForceOutput::Buffer);
+  shared.prepare();
+  const std::size_t nt = shared.threads();
+  driftOut_.resize(nt);
+  std::vector<ThreadResult> busy(nt);  // per thread: seconds of work per step
+  ThreadRanges& ranges = pairBuffer_.ranges;
+  auto& s = state_;
+  const DriftArrays arrays{const_cast<double*>(std::as_const(pairBuffer_).records()),
+                           pairBuffer_.force.data(), s.unwrapX.data(), s.unwrapY.data()};
+  const std::uint64_t* bits = imageBits_.data();
+  const LeesEdwardsBox startBox = box_;
+  const double startBound = displacementBound_;
+  const bool startKick = kickPending_;
+  TeamSteps result{0, TeamStop::Done, 0.0};
+  ThreadTeam& team = teamOfThisThread();
+  // Every thread takes the same decisions from the same data (read after a barrier) and keeps
+  // the same copies of the box and the bound; thread 0's are kept at the end.
+  team.run(static_cast<int>(nt), [&](std::size_t t) {
+    PairForcePass<Potential, false, FastestKernel> pass = shared;
+    LeesEdwardsBox box = startBox;
+    double bound = startBound;
+    bool pendingKick = startKick;
+    double seconds = 0.0, maxPeculiar2 = 0.0;
+    long long done = 0;
+    TeamStop stop = TeamStop::Done;
+    const std::size_t begin = ranges.begin(t), end = ranges.end(t);
+    while (done < maxSteps) {
+      // the drift of driftAndRemap, on the force pass's ranges
+      const double started = nt > 1 ? omp_get_wtime() : 0.0;
+      box.setStrain(box.strain() + rate_ * dt);
+      const double length = box.length();
+      const double invLength = 1.0 / length;
+      const double jump = rate_ * length;
+      const DriftParams params{dt,   half,     length, box.wrappedOffset(), jump, invLength,
+                               jump * dt, rate_};
+      DriftOutput& out = driftOut_[t];
+      out.clear();
+      if (pendingKick) {
+        driftRange<true>(arrays, bits, params, begin, end, out);
+      } else {
+        driftRange<false>(arrays, bits, params, begin, end, out);
+      }
+      pendingKick = false;
+      if (nt > 1) seconds += omp_get_wtime() - started;
+      team.barrier();
+      int escaped = 0;
+      maxPeculiar2 = 0.0;
+      for (const DriftOutput& o : driftOut_) {
+        escaped |= o.escaped;
+        maxPeculiar2 = std::max(maxPeculiar2, o.maxPeculiar2);
+      }
+      // (the bits are read by the next drift only, after the force pass's barrier)
+      if (t == 0) {
+        for (const DriftOutput& o : driftOut_) {
+          for (const DriftEvent& e : o.events) {
+            const auto i = static_cast<std::size_t>(e.index);
+            setImageBit(i, awayFromCell(s.unwrapY[i], invLength));
+          }
+        }
+      }
+      if (escaped) {
+        stop = TeamStop::Escape;
+        break;
+      }
+      // listNeedsRebuild's bound; where it would rebuild, the caller measures
+      const double next =
+          bound + dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * bound);
+      if (!std::isfinite(next) || list_.needsRebuild(next * next, box)) {
+        stop = TeamStop::Check;
+        break;
+      }
+      bound = next;
+      pass.setBox(box);
+      pass.run(t);
+      if (nt > 1) seconds += ranges.time(t);
+      pendingKick = true;
+      ++done;
+      if (overlapCheck_ && pass.minSeparation() < pass.kBlowUpOverlap) {
+        stop = TeamStop::Overlap;
+        break;
+      }
+    }
+    busy[t].value = done > 0 ? seconds / static_cast<double>(done) : 0.0;
+    if (t == 0) {
+      result = {done, stop, maxPeculiar2};
+      box_ = box;
+      displacementBound_ = bound;
+    }
+  });
+  step_ += result.steps;
+  stateCurrent_ = false;
+  // after a force pass the closing kick waits for the next drift; after a drift, none does
+  kickPending_ = result.stop == TeamStop::Check || result.stop == TeamStop::Escape
+                     ? false
+                     : (result.steps > 0 || kickPending_);
+  if (nt > 1 && result.steps > 0) {
+    for (std::size_t t = 0; t < nt; ++t) ranges.time(t) = busy[t].value;
+    ranges.rebalance();
+  }
+  if (result.stop == TeamStop::Escape) throwEscape();
+  if (result.stop == TeamStop::Overlap) {
+    shared.setBox(box_);
+    const PairForceResult broken = shared.finish(false);
+    throw BlowUp(step_, broken.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
+  }
+  return result;
 }
 
 Thermo Simulation::thermo() const {

@@ -89,6 +89,20 @@ class Simulation {
   void checkFinite();
   // One step, leaving the state's arrays stale on the fast path (see syncState).
   void stepFast(bool sample);
+  // Up to maxSteps unsampled steps in one run of the thread team, a drift and a force pass per
+  // step separated by barriers (instead of a team run for each): the bits of as many
+  // stepFast(false) calls. Stops early where a step needs the caller: the rebuild bound would
+  // rebuild (Check: the step's drift is done, its forces are not), or a blow-up.
+  enum class TeamStop { Done, Check, Escape, Overlap };
+  struct TeamSteps {
+    long long steps;      // whole steps taken
+    TeamStop stop;
+    double maxPeculiar2;  // of the last drift
+  };
+  template <class Potential>
+  TeamSteps teamSteps(const Potential& potential, long long maxSteps);
+  // The blow-up of a drift that left a particle outside the cell.
+  [[noreturn]] void throwEscape();
   // Inside advance() the hot loop keeps positions and velocities in the packed records and the
   // forces in the pair buffer, and defers the closing half kick of an unsampled step to the
   // next drift (the same two roundings, (v + h f) + h f, without the store in between). The

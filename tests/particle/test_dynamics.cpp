@@ -171,3 +171,74 @@ TEST(Dynamics, ABlowUpStopsWithTheStepAndTheParticleAndKeepsTheSeries) {
   }
   std::filesystem::remove(path);
 }
+
+#include <omp.h>
+
+#include <string>
+
+#include "particle/threads.hpp"
+
+// advance() runs its steps on the thread team a pass per step; where a step breaks down it must
+// stop as single steps do: the same step, particle and message, on one thread and on two.
+namespace {
+struct Outcome {
+  long long step = -1, particleId = -2;
+  std::string what;
+};
+Outcome blowUpOf(bool advance, double speed, double dt) {
+  SystemParams p;
+  p.n = 2;
+  p.phi = 0.05;
+  p.damping = 0.0;
+  IntegratorParams ip;
+  ip.dt = dt;
+  ip.skin = 5.0;  // no list check during the approach: the breakdown is met inside the team run
+  const double length = boxLength(p);
+  ParticleState s;
+  s.resize(2);
+  s.x = {0.5 * length - 1.5, 0.5 * length + 1.5};
+  s.y = {0.5 * length, 0.5 * length};
+  s.vx = {speed, -speed};
+  s.diameter = {1.0, 1.4};
+  s.species = {0, 1};
+  s.id = {0, 1};
+  Simulation sim(p, ip, 1e-3, s);
+  sim.computeForces(false);
+  Outcome o;
+  try {
+    if (advance) {
+      sim.advance(100);
+    } else {
+      for (int k = 0; k < 100; ++k) sim.step(false);
+    }
+  } catch (const BlowUp& e) {
+    o = {e.step, e.particleId, e.what()};
+  }
+  return o;
+}
+}  // namespace
+
+TEST(Dynamics, ABlowUpInsideAdvanceStopsWhereSingleStepsStop) {
+  for (const int threads : {1, 2}) {
+    threadGrain() = 1;  // two particles, one per thread
+    omp_set_num_threads(threads);
+    // head-on at speed 3: contact after (3 - 1.2) / 0.6 = 3 steps, r / d_ij < 0.1 soon after
+    const Outcome overlapBySteps = blowUpOf(false, 3.0, 0.1);
+    const Outcome overlapByAdvance = blowUpOf(true, 3.0, 0.1);
+    // speed 1e3 with dt 0.1: a particle moves 100 per step, more than half the box (L ~ 7.6)
+    const Outcome escapeBySteps = blowUpOf(false, 1e3, 0.1);
+    const Outcome escapeByAdvance = blowUpOf(true, 1e3, 0.1);
+    threadGrain() = 8192;
+    omp_set_num_threads(2);
+    EXPECT_GE(overlapBySteps.step, 3) << threads;
+    EXPECT_NE(overlapBySteps.what.find("overlap"), std::string::npos) << overlapBySteps.what;
+    EXPECT_EQ(overlapByAdvance.step, overlapBySteps.step) << threads;
+    EXPECT_EQ(overlapByAdvance.particleId, overlapBySteps.particleId) << threads;
+    EXPECT_EQ(overlapByAdvance.what, overlapBySteps.what) << threads;
+    EXPECT_EQ(escapeBySteps.step, 1) << escapeBySteps.what;
+    EXPECT_NE(escapeBySteps.what.find("half a box"), std::string::npos) << escapeBySteps.what;
+    EXPECT_EQ(escapeByAdvance.step, escapeBySteps.step) << threads;
+    EXPECT_EQ(escapeByAdvance.particleId, escapeBySteps.particleId) << threads;
+    EXPECT_EQ(escapeByAdvance.what, escapeBySteps.what) << threads;
+  }
+}
