@@ -80,16 +80,16 @@ void NeighborList::buildCells(const ParticleState& s, const LeesEdwardsBox& box)
   const double tilt = box.wrappedOffset() / length;
   const double invCellX = cellsX_ / length, invCellY = cellsY_ / length;
   forEachRange(engineThreads(n), n, [&](std::size_t, std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) {
-    double sx = s.x[i] - tilt * s.y[i];
-    if (sx < 0) sx += length;
-    if (sx >= length) sx -= length;
-    // clamped: positions are inside the cell (the integrator guarantees it), the clamp only
-    // keeps round-off at the edges in range
-    const int cx = std::clamp(static_cast<int>(sx * invCellX), 0, cellsX_ - 1);
-    const int cy = std::clamp(static_cast<int>(s.y[i] * invCellY), 0, cellsY_ - 1);
-    cellOf_[i] = cy * cellsX_ + cx;
-  }
+    for (std::size_t i = begin; i < end; ++i) {
+      double sx = s.x[i] - tilt * s.y[i];
+      if (sx < 0) sx += length;
+      if (sx >= length) sx -= length;
+      // clamped: positions are inside the cell (the integrator guarantees it), the clamp only
+      // keeps round-off at the edges in range
+      const int cx = std::clamp(static_cast<int>(sx * invCellX), 0, cellsX_ - 1);
+      const int cy = std::clamp(static_cast<int>(s.y[i] * invCellY), 0, cellsY_ - 1);
+      cellOf_[i] = cy * cellsX_ + cx;
+    }
   });
   // Counting sort, deterministic and stable (a cell's particles in increasing index), in
   // parallel: thread t counts its particles per cell, and its particles of cell c go after those
@@ -242,10 +242,9 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
             __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, candX + k));
             __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, candY + k));
             image.apply(dx, dy);
-            const __m512d rl = _mm512_add_pd(
-                _mm512_mul_pd(_mm512_mul_pd(halfOne, _mm512_add_pd(vdi, _mm512_maskz_loadu_pd(active, candD + k))),
-                              vcut),
-                vskin);
+            const __m512d dj = _mm512_maskz_loadu_pd(active, candD + k);
+            const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
+            const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
             const __mmask8 near = _mm512_cmp_pd_mask(
                 _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(rl, rl),
                 _CMP_LT_OQ);
@@ -329,18 +328,19 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   pairCode_.resize(pairs + 8);  // 8 spare: the kernel loads whole vectors of codes
   std::fill(pairCode_.end() - 8, pairCode_.end(), std::uint8_t{0});
   forEachRange(threads, n, [&](std::size_t, std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::int32_t* in = &scratch_[i * stride_];
-    const std::size_t start = pairStart_[i];
-    for (std::int32_t k = 0; k < counts_[i]; ++k) {
-      const auto j = static_cast<std::size_t>(in[k]);
-      pairFirst_[start + static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
-      pairSecond_[start + static_cast<std::size_t>(k)] = in[k];
-      pairDiameter_[start + static_cast<std::size_t>(k)] = 0.5 * (pd[i] + pd[j]);
-      pairCode_[start + static_cast<std::size_t>(k)] =
-          static_cast<std::uint8_t>(2 * (pd[i] == large ? 1 : 0) + (pd[j] == large ? 1 : 0));
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::int32_t* in = &scratch_[i * stride_];
+      const std::size_t start = pairStart_[i];
+      for (std::int32_t k = 0; k < counts_[i]; ++k) {
+        const auto j = static_cast<std::size_t>(in[k]);
+        const std::size_t p = start + static_cast<std::size_t>(k);
+        pairFirst_[p] = static_cast<std::int32_t>(i);
+        pairSecond_[p] = in[k];
+        pairDiameter_[p] = 0.5 * (pd[i] + pd[j]);
+        pairCode_[p] =
+            static_cast<std::uint8_t>(2 * (pd[i] == large ? 1 : 0) + (pd[j] == large ? 1 : 0));
+      }
     }
-  }
   });
 }
 

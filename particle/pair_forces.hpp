@@ -268,12 +268,12 @@ struct PairForceResult {
 // Where computePairForces leaves the forces: in the state (s.fx, s.fy, with the closing half
 // kick applied to s.vx, s.vy when halfKick > 0), or only in buffer.force (packed kernel: the
 // integrator reads them from there and applies the kick itself; the state is left untouched).
-enum class ForceOutput { State, Buffer };
+enum class ForceOutput { kState, kBuffer };
 
 // Forces (and, with kSample, the pair sums) for the current positions; with halfKick > 0 and
-// ForceOutput::State also the closing half kick v += halfKick f of velocity Verlet, fused to
+// ForceOutput::kState also the closing half kick v += halfKick f of velocity Verlet, fused to
 // save a pass. recordsCurrent: buffer.records() already holds the current (x, y, vx, vy)
-// (packed kernel; required with ForceOutput::Buffer, which does not read the state's arrays).
+// (packed kernel; required with ForceOutput::kBuffer, which does not read the state's arrays).
 //
 // The order of the sums is that of one thread walking the half list backwards: particle k adds
 // the pairs it is first of (partners in decreasing index), then those it is second of (partners
@@ -453,7 +453,7 @@ class PairForcePass {
     }
     double* __restrict fx = s.fx.data();
     double* __restrict fy = s.fy.data();
-    if (output == ForceOutput::Buffer) {
+    if (output == ForceOutput::kBuffer) {
       // the integrator reads buffer.force
     } else if (halfKick > 0.0) {
       double* __restrict vx = s.vx.data();
@@ -540,7 +540,7 @@ PairForceResult computePairForces(const Potential& potential, const ForceParams&
                                   ParticleState& s, const LeesEdwardsBox& box,
                                   const NeighborList& list, PairBuffer& buffer, PairSums* sums,
                                   double halfKick = 0.0, bool recordsCurrent = false,
-                                  ForceOutput output = ForceOutput::State) {
+                                  ForceOutput output = ForceOutput::kState) {
   PairForcePass<Potential, kSample, Kernel> pass(potential, fp, s, box, list, buffer, sums,
                                                  halfKick, recordsCurrent, output);
   pass.prepare();

@@ -135,7 +135,7 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
   const ForceParams fp{system_.damping, rate_};
   PairForceResult result;
   auto& b = pairBuffer_;
-  const ForceOutput output = packed ? ForceOutput::Buffer : ForceOutput::State;
+  const ForceOutput output = packed ? ForceOutput::kBuffer : ForceOutput::kState;
   if (system_.u > 0) {
     const SoftAttraction pot{system_.u};
     result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b,
@@ -304,7 +304,7 @@ void Simulation::advance(long long steps) {
     const TeamSteps taken = system_.u > 0 ? teamSteps(SoftAttraction{system_.u}, most)
                                           : teamSteps(HarmonicRepulsion{}, most);
     k += taken.steps;
-    if (taken.stop == TeamStop::Check) {  // the rest of a step whose drift the team made
+    if (taken.stop == TeamStop::kCheck) {  // the rest of a step whose drift the team made
       ++step_;
       computeForces(false, listNeedsRebuild(taken.maxPeculiar2), 0.5 * integrator_.dt);
       ++k;
@@ -319,7 +319,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   const ForceParams fp{system_.damping, rate_};
   PairForcePass<Potential, false, FastestKernel> shared(potential, fp, state_, box_, list_,
                                                         pairBuffer_, nullptr, half, true,
-                                                        ForceOutput::Buffer);
+                                                        ForceOutput::kBuffer);
   shared.prepare();
   const std::size_t nt = shared.threads();
   driftOut_.resize(nt);
@@ -332,7 +332,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   const LeesEdwardsBox startBox = box_;
   const double startBound = displacementBound_;
   const bool startKick = kickPending_;
-  TeamSteps result{0, TeamStop::Done, 0.0};
+  TeamSteps result{0, TeamStop::kDone, 0.0};
   ThreadTeam& team = teamOfThisThread();
   // Every thread takes the same decisions from the same data (read after a barrier) and keeps
   // the same copies of the box and the bound; thread 0's are kept at the end.
@@ -343,7 +343,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
     bool pendingKick = startKick;
     double seconds = 0.0, maxPeculiar2 = 0.0;
     long long done = 0;
-    TeamStop stop = TeamStop::Done;
+    TeamStop stop = TeamStop::kDone;
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
     while (done < maxSteps) {
       // the drift of driftAndRemap, on the force pass's ranges
@@ -380,14 +380,14 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
         }
       }
       if (escaped) {
-        stop = TeamStop::Escape;
+        stop = TeamStop::kEscape;
         break;
       }
       // listNeedsRebuild's bound; where it would rebuild, the caller measures
       const double next =
           bound + dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * bound);
       if (!std::isfinite(next) || list_.needsRebuild(next * next, box)) {
-        stop = TeamStop::Check;
+        stop = TeamStop::kCheck;
         break;
       }
       bound = next;
@@ -397,7 +397,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
       pendingKick = true;
       ++done;
       if (overlapCheck_ && pass.minSeparation() < pass.kBlowUpOverlap) {
-        stop = TeamStop::Overlap;
+        stop = TeamStop::kOverlap;
         break;
       }
     }
@@ -411,15 +411,15 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   step_ += result.steps;
   stateCurrent_ = false;
   // after a force pass the closing kick waits for the next drift; after a drift, none does
-  kickPending_ = result.stop == TeamStop::Check || result.stop == TeamStop::Escape
+  kickPending_ = result.stop == TeamStop::kCheck || result.stop == TeamStop::kEscape
                      ? false
                      : (result.steps > 0 || kickPending_);
   if (nt > 1 && result.steps > 0) {
     for (std::size_t t = 0; t < nt; ++t) ranges.time(t) = busy[t].value;
     ranges.rebalance();
   }
-  if (result.stop == TeamStop::Escape) throwEscape();
-  if (result.stop == TeamStop::Overlap) {
+  if (result.stop == TeamStop::kEscape) throwEscape();
+  if (result.stop == TeamStop::kOverlap) {
     shared.setBox(box_);
     const PairForceResult broken = shared.finish(false);
     throw BlowUp(step_, broken.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");

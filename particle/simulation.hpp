@@ -92,8 +92,8 @@ class Simulation {
   // Up to maxSteps unsampled steps in one run of the thread team, a drift and a force pass per
   // step separated by barriers (instead of a team run for each): the bits of as many
   // stepFast(false) calls. Stops early where a step needs the caller: the rebuild bound would
-  // rebuild (Check: the step's drift is done, its forces are not), or a blow-up.
-  enum class TeamStop { Done, Check, Escape, Overlap };
+  // rebuild (kCheck: the step's drift is done, its forces are not), or a blow-up.
+  enum class TeamStop { kDone, kCheck, kEscape, kOverlap };
   struct TeamSteps {
     long long steps;      // whole steps taken
     TeamStop stop;
