@@ -183,8 +183,6 @@ struct CandidateRange {
 void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box) {
   const std::size_t n = s.size();
   counts_.resize(n);
-  const double* __restrict px = s.x.data();
-  const double* __restrict py = s.y.data();
   const double* __restrict pd = s.diameter.data();
   const double* __restrict candX = cellX_.data();
   const double* __restrict candY = cellY_.data();
@@ -195,13 +193,15 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
   bool overflow = true;
   while (overflow) {
     scratch_.resize(n * stride_);
-    forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+    // cell by cell: the candidate rows are found once per cell, and the cells of a row share
+    // them (each particle's row of scratch_ does not depend on the order)
+    const std::size_t cells = static_cast<std::size_t>(cellsX_) * static_cast<std::size_t>(cellsY_);
+    forEachRange(threads, cells, [&](std::size_t t, std::size_t firstCell, std::size_t endCell) {
       bool full = false;  // a row of scratch_ overflowed
       std::vector<std::int32_t> kept;  // this particle's partners, before the copy to scratch_
-      for (std::size_t i = begin; i < end; ++i) {
-        const double xi = px[i], yi = py[i], di = pd[i];
-        const int cell = cellOf_[i];
-        const int cx = cell % cellsX_, cy = cell / cellsX_;
+      for (std::size_t cell = firstCell; cell < endCell; ++cell) {
+        const int cx = static_cast<int>(cell % static_cast<std::size_t>(cellsX_));
+        const int cy = static_cast<int>(cell / static_cast<std::size_t>(cellsX_));
         const int reach = (cellsX_ == 1) ? 0 : 1;
         // Candidates of a cell row [cx - reach, cx + reach] are contiguous in the cell order
         // unless the columns wrap around x.
@@ -224,60 +224,65 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           }
         }
         if (kept.size() < candidates + 8) kept.resize(candidates + 8);
-        std::int32_t* __restrict out = kept.data();
-        std::size_t found = 0;
-        // The test is branch-free (a kept candidate advances the count): which candidates pass
-        // is unpredictable, and mispredictions dominated the scalar loop.
+        for (auto k0 = static_cast<std::size_t>(cellStart_[cell]);
+             k0 < static_cast<std::size_t>(cellStart_[cell + 1]); ++k0) {
+          const auto i = static_cast<std::size_t>(candIndex[k0]);
+          const double xi = candX[k0], yi = candY[k0], di = candD[k0];
+          std::int32_t* __restrict out = kept.data();
+          std::size_t found = 0;
+          // The test is branch-free (a kept candidate advances the count): which candidates pass
+          // is unpredictable, and mispredictions dominated the scalar loop.
 #if defined(__AVX512F__)
-        const MinimumImageSimd image(box);
-        const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vdi = _mm512_set1_pd(di);
-        const __m512d vcut = _mm512_set1_pd(cutoffFactor_), vskin = _mm512_set1_pd(skin_);
-        const __m512d halfOne = _mm512_set1_pd(0.5);
-        const __m256i self = _mm256_set1_epi32(static_cast<std::int32_t>(i));
-        for (std::size_t r = 0; r < rangeCount; ++r) {
-          for (int k = ranges[r].begin; k < ranges[r].end; k += 8) {
-            const auto lanes = static_cast<unsigned>(std::min(8, ranges[r].end - k));
-            const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
-            const __m256i j = _mm256_maskz_loadu_epi32(active, candIndex + k);
-            __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, candX + k));
-            __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, candY + k));
-            image.apply(dx, dy);
-            const __m512d dj = _mm512_maskz_loadu_pd(active, candD + k);
-            const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
-            const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
-            const __mmask8 near = _mm512_cmp_pd_mask(
-                _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(rl, rl),
-                _CMP_LT_OQ);
-            const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
-            _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
-                                _mm256_maskz_compress_epi32(keep, j));
-            found += static_cast<std::size_t>(__builtin_popcount(keep));
+          const MinimumImageSimd image(box);
+          const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi);
+          const __m512d vdi = _mm512_set1_pd(di);
+          const __m512d vcut = _mm512_set1_pd(cutoffFactor_), vskin = _mm512_set1_pd(skin_);
+          const __m512d halfOne = _mm512_set1_pd(0.5);
+          const __m256i self = _mm256_set1_epi32(static_cast<std::int32_t>(i));
+          for (std::size_t r = 0; r < rangeCount; ++r) {
+            for (int k = ranges[r].begin; k < ranges[r].end; k += 8) {
+              const auto lanes = static_cast<unsigned>(std::min(8, ranges[r].end - k));
+              const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
+              const __m256i j = _mm256_maskz_loadu_epi32(active, candIndex + k);
+              __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, candX + k));
+              __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, candY + k));
+              image.apply(dx, dy);
+              const __m512d dj = _mm512_maskz_loadu_pd(active, candD + k);
+              const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
+              const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
+              const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+              const __mmask8 near = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rl, rl), _CMP_LT_OQ);
+              const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
+              _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
+                                  _mm256_maskz_compress_epi32(keep, j));
+              found += static_cast<std::size_t>(__builtin_popcount(keep));
+            }
           }
-        }
 #else
-        for (std::size_t r = 0; r < rangeCount; ++r) {
-          for (int k = ranges[r].begin; k < ranges[r].end; ++k) {
-            const std::int32_t j = candIndex[k];
-            const auto mi = box.minimumImage(xi - candX[k], yi - candY[k]);
-            const double rl = 0.5 * (di + candD[k]) * cutoffFactor_ + skin_;
-            const bool keep =
-                (static_cast<std::size_t>(j) > i) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
-            out[found] = j;
-            found += keep ? 1 : 0;
+          for (std::size_t r = 0; r < rangeCount; ++r) {
+            for (int k = ranges[r].begin; k < ranges[r].end; ++k) {
+              const std::int32_t j = candIndex[k];
+              const auto mi = box.minimumImage(xi - candX[k], yi - candY[k]);
+              const double rl = 0.5 * (di + candD[k]) * cutoffFactor_ + skin_;
+              const bool keep =
+                  (static_cast<std::size_t>(j) > i) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
+              out[found] = j;
+              found += keep ? 1 : 0;
+            }
           }
-        }
 #endif
-        if (found >= stride_) full = true;  // retried with a larger stride
-        const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
-        counts_[i] = count;
-        std::int32_t* row = &scratch_[i * stride_];
-        std::copy(out, out + count, row);
-        // insertion sort by index (a handful of entries)
-        for (std::int32_t a = 1; a < count; ++a) {
-          const std::int32_t v = row[a];
-          std::int32_t b = a - 1;
-          for (; b >= 0 && row[b] > v; --b) row[b + 1] = row[b];
-          row[b + 1] = v;
+          if (found >= stride_) full = true;  // retried with a larger stride
+          const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
+          counts_[i] = count;
+          std::int32_t* row = &scratch_[i * stride_];
+          std::copy(out, out + count, row);
+          // insertion sort by index (a handful of entries)
+          for (std::int32_t a = 1; a < count; ++a) {
+            const std::int32_t v = row[a];
+            std::int32_t b = a - 1;
+            for (; b >= 0 && row[b] > v; --b) row[b + 1] = row[b];
+            row[b + 1] = v;
+          }
         }
       }
       overflowed[t].flag = full ? 1 : 0;
