@@ -271,5 +271,14 @@ void driftRange(const DriftArrays& a, const std::uint64_t* imageBits, const Drif
 #endif
   driftUnwrapped(a.unwrapX, a.unwrapY, imageBits, p, begin, end, out.events);
 }
+inline void driftRange(bool pendingKick, const DriftArrays& a, const std::uint64_t* imageBits,
+                       const DriftParams& p, std::size_t begin, std::size_t end,
+                       DriftOutput& out) {
+  if (pendingKick) {
+    driftRange<true>(a, imageBits, p, begin, end, out);
+  } else {
+    driftRange<false>(a, imageBits, p, begin, end, out);
+  }
+}
 
 }  // namespace rheoband::particle

@@ -162,19 +162,22 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
   if (result.nonFinite) checkFinite();
 }
 
+DriftParams Simulation::advanceStrain(LeesEdwardsBox& box) const {
+  const double dt = integrator_.dt;
+  box.setStrain(box.strain() + rate_ * dt);
+  const double length = box.length();
+  const double jump = rate_ * length;
+  return {dt, 0.5 * dt, length, box.wrappedOffset(), jump, 1.0 / length, jump * dt, rate_};
+}
+
 double Simulation::driftAndRemap() {
   if (!recordsCurrent_) packRecords();
   const std::size_t n = state_.size();
-  const double dt = integrator_.dt, half = 0.5 * dt;
-  box_.setStrain(box_.strain() + rate_ * dt);
-  const double length = box_.length();
-  const double invLength = 1.0 / length;
-  const double jump = rate_ * length;
   auto& s = state_;
   const DriftArrays arrays{pairBuffer_.records(n), pairBuffer_.force.data(), s.unwrapX.data(),
                            s.unwrapY.data()};
-  const DriftParams params{dt, half, length, box_.wrappedOffset(), jump, invLength, jump * dt,
-                           rate_};
+  const DriftParams params = advanceStrain(box_);
+  const double invLength = params.invLength;
   const bool pendingKick = kickPending_;
   const int threads = engineThreads(n);
   ThreadRanges& ranges = driftRanges_;
@@ -184,13 +187,8 @@ double Simulation::driftAndRemap() {
   teamOfThisThread().run(threads, [&](std::size_t t) {
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
     const double started = threads > 1 ? omp_get_wtime() : 0.0;
-    DriftOutput& out = driftOut_[t];
-    out.clear();
-    if (pendingKick) {
-      driftRange<true>(arrays, bits, params, begin, end, out);
-    } else {
-      driftRange<false>(arrays, bits, params, begin, end, out);
-    }
+    driftOut_[t].clear();
+    driftRange(pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
     if (threads > 1) ranges.time(t) = omp_get_wtime() - started;
   });
   if (threads > 1) ranges.rebalance();
@@ -348,19 +346,10 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
     while (done < maxSteps) {
       // the drift of driftAndRemap, on the force pass's ranges
       const double started = nt > 1 ? omp_get_wtime() : 0.0;
-      box.setStrain(box.strain() + rate_ * dt);
-      const double length = box.length();
-      const double invLength = 1.0 / length;
-      const double jump = rate_ * length;
-      const DriftParams params{dt,   half,     length, box.wrappedOffset(), jump, invLength,
-                               jump * dt, rate_};
-      DriftOutput& out = driftOut_[t];
-      out.clear();
-      if (pendingKick) {
-        driftRange<true>(arrays, bits, params, begin, end, out);
-      } else {
-        driftRange<false>(arrays, bits, params, begin, end, out);
-      }
+      const DriftParams params = advanceStrain(box);
+      const double invLength = params.invLength;
+      driftOut_[t].clear();
+      driftRange(pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
       pendingKick = false;
       if (nt > 1) seconds += omp_get_wtime() - started;
       team.barrier();

@@ -79,6 +79,8 @@ class Simulation {
  private:
   // First half kick, drift, remap; returns the largest squared peculiar velocity.
   double driftAndRemap();
+  // strain += rate dt on `box`; the drift's parameters in the box then.
+  DriftParams advanceStrain(LeesEdwardsBox& box) const;
   // The rebuild rule (neighbor_list.hpp) from displacementBound_, after a drift whose largest
   // squared peculiar velocity was maxPeculiar2; measures max|D| only when the bound is too large.
   bool listNeedsRebuild(double maxPeculiar2);

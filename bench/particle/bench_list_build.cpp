@@ -12,6 +12,7 @@
 
 #include <omp.h>
 
+#include "bench/particle/bench_args.hpp"
 #include "particle/initial_state.hpp"
 #include "particle/simulation.hpp"
 
@@ -25,19 +26,13 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--threads" && a + 1 < argc) {
-      threads.clear();
-      for (const char* p = argv[++a]; *p != '\0';) {
-        threads.push_back(std::atoi(p));
-        while (*p != '\0' && *p != ',') ++p;
-        if (*p == ',') ++p;
-      }
+      threads = parseThreadList(argv[++a]);
     } else if (arg == "--builds" && a + 1 < argc) {
       builds = std::atoll(argv[++a]);
     } else if (arg == "--warmup" && a + 1 < argc) {
       warmupSteps = std::atoll(argv[++a]);
-    } else if (!arg.empty() && arg.find_first_not_of("0123456789") == std::string::npos &&
-               std::atoll(arg.c_str()) >= 2) {
-      sizes.push_back(std::atoll(arg.c_str()));
+    } else if (long long n = 0; parseParticleCount(arg, n)) {
+      sizes.push_back(n);
     } else {
       std::fprintf(stderr,
                    "bench_list_build: unknown argument '%s'; usage: bench_list_build [N >= 2 ...] "
@@ -48,12 +43,7 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {20000, 1000000};
   for (const long long n : sizes) {
-    SystemParams p;
-    p.n = n;
-    p.phi = 0.75;
-    p.u = 2e-4;
-    p.seed = 1;
-    p.relaxSteps = 300;
+    const SystemParams p = benchStatePoint(n);
     IntegratorParams ip;
     ip.dt = 0.02;
     omp_set_num_threads(2);

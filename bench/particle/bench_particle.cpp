@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "bench/particle/bench_args.hpp"
 #include "particle/initial_state.hpp"
 #include "particle/simulation.hpp"
 
@@ -52,19 +53,13 @@ int main(int argc, char** argv) {
     if (real != nullptr && a + 1 < argc) {
       *real = std::atof(argv[++a]);
     } else if (arg == "--threads" && a + 1 < argc) {
-      threads.clear();
-      for (const char* p = argv[++a]; *p != '\0';) {
-        threads.push_back(std::atoi(p));
-        while (*p != '\0' && *p != ',') ++p;
-        if (*p == ',') ++p;
-      }
+      threads = parseThreadList(argv[++a]);
     } else if (arg == "--work" && a + 1 < argc) {
       particleSteps = std::atoll(argv[++a]);
     } else if (arg == "--warmup" && a + 1 < argc) {
       warmupSteps = std::atoll(argv[++a]);
-    } else if (!arg.empty() && arg.find_first_not_of("0123456789") == std::string::npos &&
-               std::atoll(arg.c_str()) >= 2) {
-      sizes.push_back(std::atoll(arg.c_str()));
+    } else if (long long n = 0; parseParticleCount(arg, n)) {
+      sizes.push_back(n);
     } else {
       std::fprintf(stderr,
                    "bench_particle: unknown argument '%s'; usage: bench_particle [N >= 2 ...] "
@@ -76,13 +71,10 @@ int main(int argc, char** argv) {
   }
   if (sizes.empty()) sizes = {1000, 20000, 100000, 1000000};
   for (const long long n : sizes) {
-    SystemParams p;
-    p.n = n;
+    SystemParams p = benchStatePoint(n);
     p.phi = phi;
     p.u = u;
     p.damping = damping;
-    p.seed = 1;
-    p.relaxSteps = 300;
     IntegratorParams ip;
     ip.dt = dt;
     ip.skin = skin;

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "bench/particle/bench_args.hpp"
 #include "particle/initial_state.hpp"
 #include "particle/simulation.hpp"
 
@@ -26,13 +27,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_two_systems [N >= 2] [steps >= 1] [repetitions >= 1]\n");
     return 2;
   }
-  SystemParams p;
-  p.n = n;
-  p.phi = 0.75;
-  p.u = 2e-4;
-  p.damping = 2.0;
-  p.seed = 1;
-  p.relaxSteps = 300;
+  const SystemParams p = benchStatePoint(n);
   IntegratorParams ip;
   ip.dt = 0.02;
   omp_set_num_threads(1);
