@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "particle/box_simd.hpp"
@@ -19,12 +20,16 @@ NeighborList::DiameterRange NeighborList::diameterRange(const ParticleState& s) 
   const int threads = engineThreads(n);
   std::vector<Part> parts(static_cast<std::size_t>(threads));
   forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
-    Part p{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    double small = std::numeric_limits<double>::infinity();
+    double large = -std::numeric_limits<double>::infinity();
+    const double* __restrict d = s.diameter.data();
+    // (min and max of finite values do not depend on the order: the loop may vectorize)
+#pragma omp simd reduction(min : small) reduction(max : large)
     for (std::size_t i = begin; i < end; ++i) {
-      p.small = std::min(p.small, s.diameter[i]);
-      p.large = std::max(p.large, s.diameter[i]);
+      small = std::min(small, d[i]);
+      large = std::max(large, d[i]);
     }
-    parts[t] = p;
+    parts[t] = {small, large};
   });
   DiameterRange r{parts[0].small, parts[0].large, true};
   for (const Part& p : parts) {
@@ -34,8 +39,11 @@ NeighborList::DiameterRange NeighborList::diameterRange(const ParticleState& s) 
   std::vector<ThreadResult> other(static_cast<std::size_t>(threads));
   forEachRange(threads, n, [&](std::size_t t, std::size_t begin, std::size_t end) {
     int found = 0;
+    const double* __restrict d = s.diameter.data();
+    const double small = r.small, large = r.large;
+#pragma omp simd reduction(| : found)
     for (std::size_t i = begin; i < end; ++i) {
-      found |= static_cast<int>(s.diameter[i] != r.small && s.diameter[i] != r.large);
+      found |= static_cast<int>(d[i] != small && d[i] != large);
     }
     other[t].flag = found;
   });
@@ -275,7 +283,12 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
           counts_[i] = count;
           std::int32_t* row = &scratch_[i * stride_];
-          std::copy(out, out + count, row);
+          if (count <= 8) {  // the usual case: one fixed-size copy (a row has at least 8 slots,
+                             // kept at least 8 entries), not a call per particle
+            std::memcpy(row, out, 8 * sizeof(std::int32_t));
+          } else {
+            std::copy(out, out + count, row);
+          }
           // insertion sort by index (a handful of entries)
           for (std::int32_t a = 1; a < count; ++a) {
             const std::int32_t v = row[a];
