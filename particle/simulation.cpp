@@ -233,13 +233,15 @@ void Simulation::rebuildImageBits() {
   for (std::size_t i = 0; i < n; ++i) setImageBit(i, awayFromCell(state_.unwrapY[i], invLength));
 }
 
+double Simulation::grownBound(double bound, double maxPeculiar2) const {
+  return bound + integrator_.dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * bound);
+}
+
 bool Simulation::listNeedsRebuild(double maxPeculiar2) {
   // Per step every particle's D grows by at most dt (|w| + |rate| |D_y|), w its peculiar
   // velocity at the half step (neighbor_list.hpp): a bound on max|D| that costs no memory
   // traffic. Only when the bound would rebuild is D itself measured.
-  const double dt = integrator_.dt;
-  const double bound =
-      displacementBound_ + dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * displacementBound_);
+  const double bound = grownBound(displacementBound_, maxPeculiar2);
   // (an unknown bound, infinite, or a NaN velocity: measure; NaN compares false in the rule)
   if (std::isfinite(bound)) {
     displacementBound_ = bound;
@@ -373,8 +375,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
         break;
       }
       // listNeedsRebuild's bound; where it would rebuild, the caller measures
-      const double next =
-          bound + dt * (std::sqrt(maxPeculiar2) + std::abs(rate_) * bound);
+      const double next = grownBound(bound, maxPeculiar2);
       if (!std::isfinite(next) || list_.needsRebuild(next * next, box)) {
         stop = TeamStop::kCheck;
         break;

@@ -84,6 +84,8 @@ class Simulation {
   // The rebuild rule (neighbor_list.hpp) from displacementBound_, after a drift whose largest
   // squared peculiar velocity was maxPeculiar2; measures max|D| only when the bound is too large.
   bool listNeedsRebuild(double maxPeculiar2);
+  // The bound after one more step: B + dt (max|w| + |rate| B).
+  double grownBound(double bound, double maxPeculiar2) const;
   double maxDisplacement2() const;  // the largest |D|^2 of the rebuild rule, measured
   void setImageBit(std::size_t i, bool away);
   void rebuildImageBits();
