@@ -513,12 +513,18 @@ class PairForcePass {
  private:
   static constexpr bool kPacked = Kernel::kPacked && !kSample;
   PairKernelInput input() const {
-    return {s_.x.data(),           s_.y.data(),
-            s_.vx.data(),          s_.vy.data(),
-            list_.pairFirst(),     list_.pairSecond(),
-            list_.pairDiameter(),  list_.pairCode(),
-            list_.pairCodeDiameters(), box_,
-            potential_.cutoff(),   fp_.damping,
+    return {s_.x.data(),
+            s_.y.data(),
+            s_.vx.data(),
+            s_.vy.data(),
+            list_.pairFirst(),
+            list_.pairSecond(),
+            list_.pairDiameter(),
+            list_.pairCode(),
+            list_.pairCodeDiameters(),
+            box_,
+            potential_.cutoff(),
+            fp_.damping,
             fp_.rate * box_.length()};
   }
   Potential potential_;

@@ -20,6 +20,8 @@ namespace {
 // uninterrupted one did.
 constexpr long long kReorderSteps = 1000;
 
+constexpr const char* kOverlapExplosion = "overlap explosion (r/d_ij < 0.1); reduce integrator.dt";
+
 // Sum of per-particle values in id order: the result does not depend on memory order.
 double sumById(const std::vector<double>& values, const ParticleState& s,
                std::vector<double>& scratch) {
@@ -157,7 +159,7 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
     kickPending_ = false;
   }
   if (result.brokenId >= 0 && overlapCheck_) {
-    throw BlowUp(step_, result.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
+    throw BlowUp(step_, result.brokenId, kOverlapExplosion);
   }
   if (result.nonFinite) checkFinite();
 }
@@ -177,7 +179,6 @@ double Simulation::driftAndRemap() {
   const DriftArrays arrays{pairBuffer_.records(n), pairBuffer_.force.data(), s.unwrapX.data(),
                            s.unwrapY.data()};
   const DriftParams params = advanceStrain(box_);
-  const double invLength = params.invLength;
   const bool pendingKick = kickPending_;
   const int threads = engineThreads(n);
   ThreadRanges& ranges = driftRanges_;
@@ -194,18 +195,23 @@ double Simulation::driftAndRemap() {
   if (threads > 1) ranges.rebalance();
   kickPending_ = false;
   stateCurrent_ = false;
-  int escaped = 0;
-  double maxPeculiar2 = 0.0;
+  const DriftSummary summary = summarizeDrift(params.invLength, true);
+  if (summary.escaped) throwEscape();
+  return summary.maxPeculiar2;
+}
+
+Simulation::DriftSummary Simulation::summarizeDrift(double invLength, bool applyEvents) {
+  DriftSummary summary{false, 0.0};
   for (const DriftOutput& out : driftOut_) {
-    escaped |= out.escaped;
-    maxPeculiar2 = std::max(maxPeculiar2, out.maxPeculiar2);
+    summary.escaped = summary.escaped || out.escaped != 0;
+    summary.maxPeculiar2 = std::max(summary.maxPeculiar2, out.maxPeculiar2);
+    if (!applyEvents) continue;
     for (const DriftEvent& e : out.events) {
       const auto i = static_cast<std::size_t>(e.index);
-      setImageBit(i, awayFromCell(s.unwrapY[i], invLength));
+      setImageBit(i, awayFromCell(state_.unwrapY[i], invLength));
     }
   }
-  if (escaped) throwEscape();
-  return maxPeculiar2;
+  return summary;
 }
 
 void Simulation::throwEscape() {
@@ -349,28 +355,15 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
       // the drift of driftAndRemap, on the force pass's ranges
       const double started = nt > 1 ? omp_get_wtime() : 0.0;
       const DriftParams params = advanceStrain(box);
-      const double invLength = params.invLength;
       driftOut_[t].clear();
       driftRange(pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
       pendingKick = false;
       if (nt > 1) seconds += omp_get_wtime() - started;
       team.barrier();
-      int escaped = 0;
-      maxPeculiar2 = 0.0;
-      for (const DriftOutput& o : driftOut_) {
-        escaped |= o.escaped;
-        maxPeculiar2 = std::max(maxPeculiar2, o.maxPeculiar2);
-      }
-      // (the bits are read by the next drift only, after the force pass's barrier)
-      if (t == 0) {
-        for (const DriftOutput& o : driftOut_) {
-          for (const DriftEvent& e : o.events) {
-            const auto i = static_cast<std::size_t>(e.index);
-            setImageBit(i, awayFromCell(s.unwrapY[i], invLength));
-          }
-        }
-      }
-      if (escaped) {
+      // (thread 0 updates the image bits: the next drift reads them after the pass's barrier)
+      const DriftSummary summary = summarizeDrift(params.invLength, t == 0);
+      maxPeculiar2 = summary.maxPeculiar2;
+      if (summary.escaped) {
         stop = TeamStop::kEscape;
         break;
       }
@@ -412,7 +405,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   if (result.stop == TeamStop::kOverlap) {
     shared.setBox(box_);
     const PairForceResult broken = shared.finish(false);
-    throw BlowUp(step_, broken.brokenId, "overlap explosion (r/d_ij < 0.1); reduce integrator.dt");
+    throw BlowUp(step_, broken.brokenId, kOverlapExplosion);
   }
   return result;
 }

@@ -107,6 +107,13 @@ class Simulation {
   TeamSteps teamSteps(const Potential& potential, long long maxSteps);
   // The blow-up of a drift that left a particle outside the cell.
   [[noreturn]] void throwEscape();
+  // The last drift over all threads: whether a particle escaped, the largest squared peculiar
+  // velocity; with applyEvents, the image bits of the particles that crossed or wrapped.
+  struct DriftSummary {
+    bool escaped;
+    double maxPeculiar2;
+  };
+  DriftSummary summarizeDrift(double invLength, bool applyEvents);
   // Inside advance() the hot loop keeps positions and velocities in the packed records and the
   // forces in the pair buffer, and defers the closing half kick of an unsampled step to the
   // next drift (the same two roundings, (v + h f) + h f, without the store in between). The
