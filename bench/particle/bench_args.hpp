@@ -1,7 +1,9 @@
 #pragma once
 // Shared by the particle benchmarks: the command-line pieces and the state point.
+#include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "particle/system_params.hpp"
@@ -34,4 +36,39 @@ inline rheoband::particle::SystemParams benchStatePoint(long long n) {
   p.seed = 1;
   p.relaxSteps = 300;
   return p;
+}
+
+// The benchmarks' command line: particle counts, "--threads 1,2", and each program's own
+// integer and real options ("--name value"). On an unknown argument it prints one line, the
+// argument and the usage, and returns false.
+struct BenchArgs {
+  std::vector<long long> sizes;
+  std::vector<int> threads = {1, 2};
+};
+inline bool parseBenchArgs(int argc, char** argv, const char* program, const char* usage,
+                           const std::vector<std::pair<std::string, long long*>>& integers,
+                           const std::vector<std::pair<std::string, double*>>& reals,
+                           BenchArgs& out) {
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    long long* integer = nullptr;
+    double* real = nullptr;
+    for (const auto& [name, value] : integers) integer = arg == name ? value : integer;
+    for (const auto& [name, value] : reals) real = arg == name ? value : real;
+    const bool hasValue = a + 1 < argc;
+    if (integer != nullptr && hasValue) {
+      *integer = std::atoll(argv[++a]);
+    } else if (real != nullptr && hasValue) {
+      *real = std::atof(argv[++a]);
+    } else if (arg == "--threads" && hasValue) {
+      out.threads = parseThreadList(argv[++a]);
+    } else if (long long n = 0; parseParticleCount(arg, n)) {
+      out.sizes.push_back(n);
+    } else {
+      std::fprintf(stderr, "%s: unknown argument '%s'; usage: %s %s\n", program, arg.c_str(),
+                   program, usage);
+      return false;
+    }
+  }
+  return true;
 }

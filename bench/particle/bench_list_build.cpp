@@ -19,28 +19,16 @@
 using namespace rheoband::particle;
 
 int main(int argc, char** argv) {
-  std::vector<long long> sizes;
-  std::vector<int> threads = {1, 2};
   long long builds = 0;  // 0: about 2e7 particles' worth
   long long warmupSteps = 500;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--threads" && a + 1 < argc) {
-      threads = parseThreadList(argv[++a]);
-    } else if (arg == "--builds" && a + 1 < argc) {
-      builds = std::atoll(argv[++a]);
-    } else if (arg == "--warmup" && a + 1 < argc) {
-      warmupSteps = std::atoll(argv[++a]);
-    } else if (long long n = 0; parseParticleCount(arg, n)) {
-      sizes.push_back(n);
-    } else {
-      std::fprintf(stderr,
-                   "bench_list_build: unknown argument '%s'; usage: bench_list_build [N >= 2 ...] "
-                   "[--threads 1,2] [--builds B] [--warmup steps]\n",
-                   arg.c_str());
-      return 2;
-    }
+  BenchArgs args;
+  if (!parseBenchArgs(argc, argv, "bench_list_build",
+                      "[N >= 2 ...] [--threads 1,2] [--builds B] [--warmup steps]",
+                      {{"--builds", &builds}, {"--warmup", &warmupSteps}}, {}, args)) {
+    return 2;
   }
+  std::vector<long long>& sizes = args.sizes;
+  const std::vector<int>& threads = args.threads;
   if (sizes.empty()) sizes = {20000, 1000000};
   for (const long long n : sizes) {
     const SystemParams p = benchStatePoint(n);

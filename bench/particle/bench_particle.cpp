@@ -37,38 +37,27 @@ std::size_t stateBytes(const ParticleState& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<long long> sizes;
-  std::vector<int> threads = {1, 2};
   long long particleSteps = 40'000'000;  // per measurement, spread over the steps
   double u = 2e-4, phi = 0.75, rate = 1e-4, dt = 0.02, damping = 2.0;
   double skin = IntegratorParams{}.skin;
   long long warmupSteps = 2000;  // from the relaxed start into steady shear before timing
-  const std::pair<std::string, double*> realOptions[] = {{"--u", &u},     {"--skin", &skin},
-                                                         {"--phi", &phi}, {"--rate", &rate},
-                                                         {"--dt", &dt},   {"--damping", &damping}};
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    double* real = nullptr;
-    for (const auto& [name, value] : realOptions) real = arg == name ? value : real;
-    if (real != nullptr && a + 1 < argc) {
-      *real = std::atof(argv[++a]);
-    } else if (arg == "--threads" && a + 1 < argc) {
-      threads = parseThreadList(argv[++a]);
-    } else if (arg == "--work" && a + 1 < argc) {
-      particleSteps = std::atoll(argv[++a]);
-    } else if (arg == "--warmup" && a + 1 < argc) {
-      warmupSteps = std::atoll(argv[++a]);
-    } else if (long long n = 0; parseParticleCount(arg, n)) {
-      sizes.push_back(n);
-    } else {
-      std::fprintf(stderr,
-                   "bench_particle: unknown argument '%s'; usage: bench_particle [N >= 2 ...] "
-                   "[--threads 1,2] [--work particle-steps] [--warmup steps] [--u U] [--skin S] "
-                   "[--phi PHI] [--rate RATE] [--dt DT] [--damping B]\n",
-                   arg.c_str());
-      return 2;
-    }
+  BenchArgs args;
+  if (!parseBenchArgs(argc, argv, "bench_particle",
+                      "[N >= 2 ...] [--threads 1,2] [--work particle-steps] "
+                      "[--warmup steps] [--u U] [--skin S] [--phi PHI] [--rate RATE] [--dt DT] "
+                      "[--damping B]",
+                      {{"--work", &particleSteps}, {"--warmup", &warmupSteps}},
+                      {{"--u", &u},
+                       {"--skin", &skin},
+                       {"--phi", &phi},
+                       {"--rate", &rate},
+                       {"--dt", &dt},
+                       {"--damping", &damping}},
+                      args)) {
+    return 2;
   }
+  std::vector<long long>& sizes = args.sizes;
+  const std::vector<int>& threads = args.threads;
   if (sizes.empty()) sizes = {1000, 20000, 100000, 1000000};
   for (const long long n : sizes) {
     SystemParams p = benchStatePoint(n);
