@@ -14,11 +14,11 @@ option(RHEOBAND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(RHEOBAND_SANITIZE_THREAD "Build with ThreadSanitizer (the engine's thread team)" OFF)
 option(RHEOBAND_BUILD_TESTS "Build the test suite" ON)
 option(RHEOBAND_BUILD_BENCH "Build the benchmarks" ON)
-option(RHEOBAND_NATIVE "Compile the particle engine for the build machine's CPU (-march=native)" ON)
+option(RHEOBAND_NATIVE "Also compile the engine's non-kernel loops for the build machine's CPU (-march=native; the binary then runs only on CPUs like it)" OFF)
 
-# No contraction into FMA anywhere: the engine built for this CPU (AVX-512 pair loop) and a
-# generic build give the same numbers, and a vectorized loop the same bits as a scalar one (the
-# compiler never reorders the per-particle sums without -ffast-math).
+# No contraction into FMA anywhere: every SIMD path of the engine (scalar, AVX2, AVX-512) gives
+# the same numbers, and a vectorized loop the same bits as a scalar one (the compiler never
+# reorders the per-particle sums without -ffast-math).
 add_compile_options(-ffp-contract=off)
 
 # One warning set for every target of the project (not for third-party code).

@@ -10,12 +10,23 @@ add_library(rheoband_particle
   shear_run.cpp
   progress.cpp
   thread_team.cpp
+  simd_path.cpp
+  simd_kernels_scalar.cpp
+  simd_kernels_avx2.cpp
+  simd_kernels_avx512.cpp
 )
+# One binary for any x86-64: the hot kernels are built once per instruction set, each file for its
+# own target, and the engine picks one at start-up from cpuid (simd_path.hpp). Nothing else is
+# built for more than the baseline, so an installed binary runs on any CPU of the architecture.
+set_source_files_properties(simd_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(simd_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
+  "-mavx2;-mavx512f;-mavx512vl")
 target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX Threads::Threads HDF5::HDF5
   PRIVATE rheoband_warnings fmt::fmt)
-# Only the engine's loops (not the observables of this target): GCC 12 warns falsely inside its
-# AVX-512 headers when Eigen code is built so.
+# Opt-in (RHEOBAND_NATIVE): the engine's other loops for the build machine's CPU; the binary then
+# runs only on CPUs like it. Not the observables: GCC 12 warns falsely inside its AVX-512 headers
+# when Eigen code is built so.
 if(RHEOBAND_NATIVE)
   set_source_files_properties(simulation.cpp neighbor_list.cpp initial_state.cpp shear_run.cpp
     PROPERTIES COMPILE_OPTIONS -march=native)

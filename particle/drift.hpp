@@ -3,22 +3,22 @@
 // and the unwrapped coordinates. driftReference is the reference: it updates every particle's
 // unwrapped coordinates in the loop. The fast path reads and writes only the records and the
 // forces (the drift is bandwidth-bound: 80 of the reference's 128 bytes per particle):
-// - driftRecords (driftRecordsSimd on AVX-512, eight records at a time with whole-vector loads
-//   and stores) moves the records and lists the particles whose step crossed the y boundary or
-//   wrapped in x (DriftEvent, rare);
+// - driftRecords (a kernel of the SIMD path, simd_kernels.hpp: driftRecordsScalar below, or a
+//   vector kernel with whole-vector loads and stores) moves the records and lists the particles
+//   whose step crossed the y boundary or wrapped in x (DriftEvent, rare);
 // - driftUnwrapped then updates the unwrapped coordinates of those particles and of the particles
 //   some images away from the cell (imageBits: they stream by a velocity jump per image each
 //   step), with the reference's arithmetic. The others' unwrapped coordinates do not change.
 // Both report the largest squared peculiar velocity, (vx - rate (y - L/2), vy) at the half step,
 // which bounds the growth of the rebuild rule's D (Simulation::listNeedsRebuild).
-// tests/particle/test_pair_kernel_simd.cpp compares the fast paths with the reference bit for bit.
+// tests/particle/test_simd_paths.cpp compares every path with the reference bit for bit.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "particle/simd.hpp"
+#include "particle/simd_kernels.hpp"
 
 namespace rheoband::particle {
 
@@ -27,25 +27,22 @@ struct DriftArrays {
   const double* force;  // (fx, fy) per particle
   double *unwrapX, *unwrapY;
 };
-struct DriftParams {
-  double dt, half, length, offset, jump, invLength, jumpDt;
-  double rate;  // of the imposed shear, for the peculiar velocity
-};
-// A particle whose step crossed the y boundary (crossed = +1 through the top, -1 through the
-// bottom) or wrapped in x: its unwrapped x takes moved = x before the remap - x after.
-struct DriftEvent {
-  std::int32_t index;
-  double moved, crossed;
-};
+// DriftEvent (simd_kernels.hpp): a particle whose step crossed the y boundary (crossed = +1
+// through the top, -1 through the bottom) or wrapped in x: its unwrapped x takes moved = x before
+// the remap - x after.
 // One thread's part of a drift, a cache line apart from the next thread's.
 struct alignas(64) DriftOutput {
   int escaped = 0;             // a particle left the cell (or became NaN): a blow-up
   double maxPeculiar2 = 0.0;   // the largest squared peculiar velocity
-  std::vector<DriftEvent> events;  // in increasing index
+  std::vector<DriftEvent> events;  // room for one per particle; the first eventCount hold the
+  std::size_t eventCount = 0;      // events, in increasing index
   void clear() {
     escaped = 0;
     maxPeculiar2 = 0.0;
-    events.clear();
+    eventCount = 0;
+  }
+  void reserve(std::size_t particles) {
+    if (events.size() < particles + 8) events.resize(particles + 8);
   }
 };
 
@@ -121,19 +118,24 @@ void driftReference(double* __restrict records, const double* __restrict force,
 }
 
 // The records of [begin, end) as driftReference moves them; the unwrapped coordinates are left
-// to driftUnwrapped, with the events listed in out.
+// to driftUnwrapped, with the events written to events (room for one per particle). The scalar
+// kernel, and the tail of the vector ones.
 template <bool kPendingKick>
-void driftRecords(double* __restrict records, const double* __restrict force,
-                  const DriftParams& p, std::size_t begin, std::size_t end, DriftOutput& out) {
+inline DriftRecordsResult driftRecordsScalar(double* __restrict records,
+                                             const double* __restrict force, const DriftParams& p,
+                                             std::size_t begin, std::size_t end,
+                                             DriftEvent* __restrict events) {
+  DriftRecordsResult result{0, 0, 0.0};
   for (std::size_t i = begin; i < end; ++i) {
     const ParticleDrift d = driftParticle<kPendingKick>(records, force, p, i);
-    out.maxPeculiar2 = std::max(out.maxPeculiar2, d.peculiar2);
-    out.escaped |= d.escaped;
+    result.maxPeculiar2 = std::max(result.maxPeculiar2, d.peculiar2);
+    result.escaped |= d.escaped;
     if (d.crossed != 0.0 || !(d.moved == 0.0)) {
-      out.events.push_back({static_cast<std::int32_t>(i), d.moved, d.crossed});
+      events[result.events++] = {static_cast<std::int32_t>(i), d.moved, d.crossed};
     }
     storeRecord(records, i, d);
   }
+  return result;
 }
 
 // Whether a particle is some images away from the cell: bit i of imageBits.
@@ -146,7 +148,7 @@ inline bool awayFromCell(double unwrapY, double invLength) {
 inline void driftUnwrapped(double* __restrict ux, double* __restrict uy,
                            const std::uint64_t* __restrict imageBits, const DriftParams& p,
                            std::size_t begin, std::size_t end,
-                           const std::vector<DriftEvent>& events) {
+                           const DriftEvent* events, std::size_t eventCount) {
   const double invLength = p.invLength, jumpDt = p.jumpDt, length = p.length;
   std::size_t next = 0;  // the first event not below the particle at hand
   for (std::size_t word = begin / 64; word * 64 < end; ++word) {
@@ -156,12 +158,13 @@ inline void driftUnwrapped(double* __restrict ux, double* __restrict uy,
     while (bits != 0) {
       const std::size_t i = word * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
       bits &= bits - 1;
-      while (next < events.size() && static_cast<std::size_t>(events[next].index) < i) ++next;
-      if (next < events.size() && static_cast<std::size_t>(events[next].index) == i) continue;
+      while (next < eventCount && static_cast<std::size_t>(events[next].index) < i) ++next;
+      if (next < eventCount && static_cast<std::size_t>(events[next].index) == i) continue;
       ux[i] += 0.0 + std::nearbyint(uy[i] * invLength) * jumpDt;  // moved is +0
     }
   }
-  for (const DriftEvent& e : events) {
+  for (std::size_t k = 0; k < eventCount; ++k) {
+    const DriftEvent& e = events[k];
     const auto i = static_cast<std::size_t>(e.index);
     const double images = std::nearbyint(uy[i] * invLength);
     uy[i] += e.crossed * length;
@@ -169,116 +172,20 @@ inline void driftUnwrapped(double* __restrict ux, double* __restrict uy,
   }
 }
 
-#if defined(__AVX512F__)
-template <bool kPendingKick>
-void driftRecordsSimd(double* __restrict records, const double* __restrict force,
-                      const DriftParams& p, std::size_t begin, std::size_t end, DriftOutput& out) {
-  const __m512d dt = _mm512_set1_pd(p.dt), half = _mm512_set1_pd(p.half);
-  const __m512d length = _mm512_set1_pd(p.length), offset = _mm512_set1_pd(p.offset);
-  const __m512d jump = _mm512_set1_pd(p.jump), rate = _mm512_set1_pd(p.rate);
-  const __m512d halfLength = _mm512_set1_pd(0.5 * p.length);
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
-  // (records of particles 0-1, 2-3, 4-5, 6-7) <-> (x, y, vx, vy of the eight), via unpack
-  const __m512i pickLow = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);   // x (or y) of 0..7
-  const __m512i pickHigh = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);  // vx (or vy)
-  const __m512i spreadLow = _mm512_set_epi64(11, 9, 3, 1, 10, 8, 2, 0);
-  const __m512i spreadHigh = _mm512_set_epi64(15, 13, 7, 5, 14, 12, 6, 4);
-  const __m512i evens = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i odds = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
-  auto oneWhere = [&](__mmask8 m) { return _mm512_maskz_mov_pd(m, one); };
-  __mmask8 escaped = 0;
-  __m512d maxW2 = zero;
-  std::size_t i = begin;
-  for (; i + 8 <= end; i += 8) {
-    double* rec = records + 4 * i;
-    const __m512d a0 = _mm512_loadu_pd(rec), a1 = _mm512_loadu_pd(rec + 8);
-    const __m512d a2 = _mm512_loadu_pd(rec + 16), a3 = _mm512_loadu_pd(rec + 24);
-    // unpacklo(a0, a1) = x0 x2 vx0 vx2 x1 x3 vx1 vx3; unpackhi the same for y, vy
-    const __m512d l01 = _mm512_unpacklo_pd(a0, a1), h01 = _mm512_unpackhi_pd(a0, a1);
-    const __m512d l23 = _mm512_unpacklo_pd(a2, a3), h23 = _mm512_unpackhi_pd(a2, a3);
-    const __m512d xr = _mm512_permutex2var_pd(l01, pickLow, l23);
-    const __m512d yr = _mm512_permutex2var_pd(h01, pickLow, h23);
-    __m512d vx = _mm512_permutex2var_pd(l01, pickHigh, l23);
-    __m512d vy = _mm512_permutex2var_pd(h01, pickHigh, h23);
-    const __m512d f0 = _mm512_loadu_pd(force + 2 * i), f1 = _mm512_loadu_pd(force + 2 * i + 8);
-    const __m512d fx = _mm512_permutex2var_pd(f0, evens, f1);
-    const __m512d fy = _mm512_permutex2var_pd(f0, odds, f1);
-    if constexpr (kPendingKick) {
-      vx = _mm512_add_pd(vx, _mm512_mul_pd(half, fx));
-      vy = _mm512_add_pd(vy, _mm512_mul_pd(half, fy));
-    }
-    const __m512d vxHalf = _mm512_add_pd(vx, _mm512_mul_pd(half, fx));
-    const __m512d vyHalf = _mm512_add_pd(vy, _mm512_mul_pd(half, fy));
-    const __m512d wx = _mm512_sub_pd(vxHalf, _mm512_mul_pd(rate, _mm512_sub_pd(yr, halfLength)));
-    maxW2 = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(wx, wx), _mm512_mul_pd(vyHalf, vyHalf)),
-                          maxW2);
-    __m512d x = _mm512_add_pd(xr, _mm512_mul_pd(dt, vxHalf));
-    __m512d y = _mm512_add_pd(yr, _mm512_mul_pd(dt, vyHalf));
-    const __m512d x0 = x;
-    const __m512d crossed =
-        _mm512_sub_pd(oneWhere(_mm512_cmp_pd_mask(y, length, _CMP_GE_OQ)),
-                      oneWhere(_mm512_cmp_pd_mask(y, zero, _CMP_LT_OQ)));
-    y = _mm512_sub_pd(y, _mm512_mul_pd(crossed, length));
-    x = _mm512_sub_pd(x, _mm512_mul_pd(crossed, offset));
-    const __m512d wrapX = _mm512_sub_pd(oneWhere(_mm512_cmp_pd_mask(x, length, _CMP_GE_OQ)),
-                                        oneWhere(_mm512_cmp_pd_mask(x, zero, _CMP_LT_OQ)));
-    x = _mm512_sub_pd(x, _mm512_mul_pd(wrapX, length));
-    x = _mm512_sub_pd(x, _mm512_mul_pd(oneWhere(_mm512_cmp_pd_mask(x, length, _CMP_GE_OQ)),
-                                       length));
-    const __mmask8 inside =
-        _mm512_cmp_pd_mask(y, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(y, length, _CMP_LT_OQ) &
-        _mm512_cmp_pd_mask(x, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x, length, _CMP_LT_OQ);
-    escaped |= static_cast<__mmask8>(~inside);
-    // rare: a crossing or a wrap (or a NaN, which is also an escape)
-    const __mmask8 event = _mm512_cmp_pd_mask(crossed, zero, _CMP_NEQ_OQ) |
-                           _mm512_cmp_pd_mask(x0, x, _CMP_NEQ_UQ);
-    if (event != 0) {
-      alignas(64) double moved[8], crossings[8];
-      _mm512_store_pd(moved, _mm512_sub_pd(x0, x));
-      _mm512_store_pd(crossings, crossed);
-      for (unsigned lane = 0; lane < 8; ++lane) {
-        if ((event >> lane) & 1u) {
-          out.events.push_back({static_cast<std::int32_t>(i + lane), moved[lane], crossings[lane]});
-        }
-      }
-    }
-    const __m512d vxOut = _mm512_sub_pd(vxHalf, _mm512_mul_pd(crossed, jump));
-    // back to records: (x, vx) and (y, vy) interleaved as after the unpacks, then unpacked
-    const __m512d xl = _mm512_permutex2var_pd(x, spreadLow, vxOut);
-    const __m512d xh = _mm512_permutex2var_pd(x, spreadHigh, vxOut);
-    const __m512d yl = _mm512_permutex2var_pd(y, spreadLow, vyHalf);
-    const __m512d yh = _mm512_permutex2var_pd(y, spreadHigh, vyHalf);
-    _mm512_storeu_pd(rec, _mm512_unpacklo_pd(xl, yl));
-    _mm512_storeu_pd(rec + 8, _mm512_unpackhi_pd(xl, yl));
-    _mm512_storeu_pd(rec + 16, _mm512_unpacklo_pd(xh, yh));
-    _mm512_storeu_pd(rec + 24, _mm512_unpackhi_pd(xh, yh));
-  }
-  out.escaped |= static_cast<int>(escaped != 0);
-  out.maxPeculiar2 = std::max(out.maxPeculiar2, _mm512_reduce_max_pd(maxW2));
-  driftRecords<kPendingKick>(records, force, p, i, end, out);
-}
-#endif
 
-// The fast drift of [begin, end): the records (vectorized where the compiler targets AVX-512),
-// then the unwrapped coordinates.
-template <bool kPendingKick>
-void driftRange(const DriftArrays& a, const std::uint64_t* imageBits, const DriftParams& p,
-                std::size_t begin, std::size_t end, DriftOutput& out) {
-#if defined(__AVX512F__)
-  driftRecordsSimd<kPendingKick>(a.records, a.force, p, begin, end, out);
-#else
-  driftRecords<kPendingKick>(a.records, a.force, p, begin, end, out);
-#endif
-  driftUnwrapped(a.unwrapX, a.unwrapY, imageBits, p, begin, end, out.events);
-}
-inline void driftRange(bool pendingKick, const DriftArrays& a, const std::uint64_t* imageBits,
-                       const DriftParams& p, std::size_t begin, std::size_t end,
-                       DriftOutput& out) {
-  if (pendingKick) {
-    driftRange<true>(a, imageBits, p, begin, end, out);
-  } else {
-    driftRange<false>(a, imageBits, p, begin, end, out);
-  }
+// The fast drift of [begin, end): the records (by the engine's SIMD path), then the unwrapped
+// coordinates.
+inline void driftRange(const SimdKernels& kernels, bool pendingKick, const DriftArrays& a,
+                       const std::uint64_t* imageBits, const DriftParams& p, std::size_t begin,
+                       std::size_t end, DriftOutput& out) {
+  out.reserve(end - begin);
+  const DriftRecordsResult r =
+      kernels.driftRecords(pendingKick, a.records, a.force, p, begin, end, out.events.data());
+  out.eventCount = r.events;
+  out.escaped |= r.escaped;
+  out.maxPeculiar2 = std::max(out.maxPeculiar2, r.maxPeculiar2);
+  driftUnwrapped(a.unwrapX, a.unwrapY, imageBits, p, begin, end, out.events.data(),
+                 out.eventCount);
 }
 
 }  // namespace rheoband::particle

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <limits>
 
-#include "particle/box_simd.hpp"
+#include "particle/simd_kernels.hpp"
 #include "particle/thread_team.hpp"
 
 namespace rheoband::particle {
@@ -206,6 +206,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
     const std::size_t cells = static_cast<std::size_t>(cellsX_) * static_cast<std::size_t>(cellsY_);
     forEachRange(threads, cells, [&](std::size_t t, std::size_t firstCell, std::size_t endCell) {
       bool full = false;  // a row of scratch_ overflowed
+      const SimdKernels& kernels = engineKernels();
       std::vector<std::int32_t> kept;  // this particle's partners, before the copy to scratch_
       for (std::size_t cell = firstCell; cell < endCell; ++cell) {
         const int cx = static_cast<int>(cell % static_cast<std::size_t>(cellsX_));
@@ -240,45 +241,13 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           std::size_t found = 0;
           // The test is branch-free (a kept candidate advances the count): which candidates pass
           // is unpredictable, and mispredictions dominated the scalar loop.
-#if defined(__AVX512F__)
-          const MinimumImageSimd image(box);
-          const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi);
-          const __m512d vdi = _mm512_set1_pd(di);
-          const __m512d vcut = _mm512_set1_pd(cutoffFactor_), vskin = _mm512_set1_pd(skin_);
-          const __m512d halfOne = _mm512_set1_pd(0.5);
-          const __m256i self = _mm256_set1_epi32(static_cast<std::int32_t>(i));
+          const ListSearch search{xi, yi, di, static_cast<std::int32_t>(i), cutoffFactor_, skin_,
+                                  box};
+          const ListCandidates candidate{candIndex, candX, candY, candD};
           for (std::size_t r = 0; r < rangeCount; ++r) {
-            for (int k = ranges[r].begin; k < ranges[r].end; k += 8) {
-              const auto lanes = static_cast<unsigned>(std::min(8, ranges[r].end - k));
-              const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
-              const __m256i j = _mm256_maskz_loadu_epi32(active, candIndex + k);
-              __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, candX + k));
-              __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, candY + k));
-              image.apply(dx, dy);
-              const __m512d dj = _mm512_maskz_loadu_pd(active, candD + k);
-              const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
-              const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
-              const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-              const __mmask8 near = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rl, rl), _CMP_LT_OQ);
-              const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
-              _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
-                                  _mm256_maskz_compress_epi32(keep, j));
-              found += static_cast<std::size_t>(__builtin_popcount(keep));
-            }
+            found += kernels.keepListCandidates(search, candidate, ranges[r].begin, ranges[r].end,
+                                                out + found);
           }
-#else
-          for (std::size_t r = 0; r < rangeCount; ++r) {
-            for (int k = ranges[r].begin; k < ranges[r].end; ++k) {
-              const std::int32_t j = candIndex[k];
-              const auto mi = box.minimumImage(xi - candX[k], yi - candY[k]);
-              const double rl = 0.5 * (di + candD[k]) * cutoffFactor_ + skin_;
-              const bool keep =
-                  (static_cast<std::size_t>(j) > i) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
-              out[found] = j;
-              found += keep ? 1 : 0;
-            }
-          }
-#endif
           if (found >= stride_) full = true;  // retried with a larger stride
           const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
           counts_[i] = count;

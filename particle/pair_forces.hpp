@@ -8,13 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "particle/box.hpp"
 #include "particle/neighbor_list.hpp"
-#include "particle/pair_kernel_avx512.hpp"
 #include "particle/potential.hpp"
+#include "particle/simd_kernels.hpp"
 #include "particle/state.hpp"
 #include "particle/thread_team.hpp"
 
@@ -92,9 +93,14 @@ struct PairChunk {
   std::vector<std::int32_t> nearPair;
   std::vector<double> nearDx, nearDy, nearDvx, nearDvy, nearD;
   void reserveNear(std::size_t pairs) {
+    if (force.size() < 2 * (pairs + 8)) force.resize(2 * (pairs + 8));
     if (nearPair.size() >= pairs + 8) return;
     nearPair.resize(pairs + 8);
     for (auto* a : {&nearDx, &nearDy, &nearDvx, &nearDvy, &nearD}) a->resize(pairs + 8);
+  }
+  NearPairs near() {
+    return {nearPair.data(), nearDx.data(), nearDy.data(), nearDvx.data(), nearDvy.data(),
+            nearD.data()};
   }
   PairTerms terms(std::size_t q) const {
     return {wxx[q], wxy[q], wyx[q], wyy[q], energy[q], repulsive[q], attractive[q]};
@@ -179,19 +185,15 @@ struct PairBuffer {
   }
 };
 
-// Which pair kernel computes the unsampled steps: the generic loop, or (where the compiler
-// targets AVX-512) the packed-record kernel of pair_kernel_avx512.hpp. Same bits either way.
+// Which pair kernel computes the unsampled steps: the generic loop, or the packed-record
+// kernel of the engine's SIMD path (simd_kernels.hpp: near pairs selected from the records, then
+// their forces). Same bits either way; sampled steps always take the generic loop.
 struct GenericKernel {
   static constexpr bool kPacked = false;
 };
 struct PackedKernel {
   static constexpr bool kPacked = true;
 };
-#if defined(__AVX512F__)
-using FastestKernel = PackedKernel;
-#else
-using FastestKernel = GenericKernel;
-#endif
 
 struct PairKernelInput {
   const double *x, *y, *vx, *vy;
@@ -307,7 +309,8 @@ class PairForcePass {
         halfKick_(halfKick),
         recordsCurrent_(recordsCurrent),
         output_(output),
-        threads_(static_cast<std::size_t>(engineThreads(s.size()))) {}
+        threads_(static_cast<std::size_t>(engineThreads(s.size()))),
+        kernels_(&engineKernels()) {}
 
   void setBox(const LeesEdwardsBox& box) { box_ = box; }
   std::size_t threads() const { return threads_; }
@@ -348,6 +351,10 @@ class PairForcePass {
     const std::size_t nt = threads_;
     [[maybe_unused]] const std::size_t pairs = list.pairCount();
     const PairKernelInput in = input();
+    [[maybe_unused]] const NearPairInput nearInput = {
+        kPacked ? std::as_const(buffer).records() : nullptr,
+        in.first, in.second, in.pairDiameter, in.pairCode, in.codeDiameter, pairs, in.box,
+        in.cutoffFactor, in.jump};
     double* forceData = buffer.force.data();
     double* records = kPacked ? const_cast<double*>(std::as_const(buffer).records()) : nullptr;
     ThreadRanges& ranges = buffer.ranges;
@@ -379,16 +386,24 @@ class PairForcePass {
       out.reserve(p1 - p0, kSample);
       const std::size_t* __restrict start = list.pairStarts();
       if constexpr (kPacked) {
-#if defined(__AVX512F__)
         // only the pairs inside the cutoff are computed and added: the others add exact zeros.
         // Nothing has been added to the chunk's particles yet (their partners of higher index
         // added to themselves; those of lower index come later), so they start from zero, and
         // the near pairs, in decreasing list order, give every particle the one-thread order.
         out.reserveNear(p1 - p0);
-        const std::size_t near = selectNearPairs(records, in, p0, p1, pairs, out);
-        minXOut = std::min(minXOut, nearPairForces(potential, fp.damping, near, out));
+        const NearPairs nearPairs = out.near();
+        const std::size_t near = kernels_->selectNearPairs(nearInput, p0, p1, nearPairs);
+        double* chunkForce = out.force.data();
+        if constexpr (std::is_same_v<Potential, SoftAttraction>) {
+          minXOut = std::min(minXOut, kernels_->attractiveForces(potential.u, fp.damping, near,
+                                                                 nearPairs, chunkForce));
+        } else {
+          static_assert(std::is_same_v<Potential, HarmonicRepulsion>);
+          minXOut =
+              std::min(minXOut, kernels_->repulsiveForces(fp.damping, near, nearPairs, chunkForce));
+        }
         std::fill(force + 2 * i0, force + 2 * i1, 0.0);
-        const double* __restrict nearForce = out.force.data();
+        const double* __restrict nearForce = chunkForce;
         const std::int32_t* __restrict nearPair = out.nearPair.data();
         const std::int32_t* __restrict first = list.pairFirst();
         for (std::size_t c = 0; c < near; ++c) {
@@ -403,9 +418,6 @@ class PairForcePass {
             halo.push_back({second[p], f[0], f[1]});
           }
         }
-#else
-        static_assert(!kPacked, "the packed kernel needs AVX-512");
-#endif
       } else {
         minXOut = std::min(minXOut, pairKernel<Potential, kSample>(potential, in, p0, p1, out));
         const double* __restrict chunkForce = out.force.data();
@@ -538,6 +550,7 @@ class PairForcePass {
   bool recordsCurrent_;
   ForceOutput output_;
   std::size_t threads_;
+  const SimdKernels* kernels_;  // the engine's SIMD path, for the packed kernel
   ThreadTeam* team_ = nullptr;  // the caller's, set by prepare()
 };
 

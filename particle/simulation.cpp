@@ -130,7 +130,7 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
     if (reorder) recordsCurrent_ = false;  // a reorder permutes the state, not the records
   }
   // sampled steps (and builds without the packed kernel): the generic kernel on the state
-  const bool packed = FastestKernel::kPacked && !sample;
+  const bool packed = !sample;
   if (packed && !recordsCurrent_) packRecords();
   if (!packed) syncState();
   if (sample) sums_.resize(state_.size());
@@ -142,13 +142,13 @@ void Simulation::computeForces(bool sample, bool rebuild, double halfKick) {
     const SoftAttraction pot{system_.u};
     result = sample ? computePairForces<SoftAttraction, true>(pot, fp, state_, box_, list_, b,
                                                               &sums_, halfKick)
-                    : computePairForces<SoftAttraction, false, FastestKernel>(
+                    : computePairForces<SoftAttraction, false, PackedKernel>(
                           pot, fp, state_, box_, list_, b, nullptr, halfKick, packed, output);
   } else {
     const HarmonicRepulsion pot{};
     result = sample ? computePairForces<HarmonicRepulsion, true>(pot, fp, state_, box_, list_, b,
                                                                  &sums_, halfKick)
-                    : computePairForces<HarmonicRepulsion, false, FastestKernel>(
+                    : computePairForces<HarmonicRepulsion, false, PackedKernel>(
                           pot, fp, state_, box_, list_, b, nullptr, halfKick, packed, output);
   }
   if (packed) {
@@ -185,11 +185,12 @@ double Simulation::driftAndRemap() {
   ranges.prepare(n, threads);
   driftOut_.resize(static_cast<std::size_t>(threads));
   const std::uint64_t* bits = imageBits_.data();
+  const SimdKernels& kernels = engineKernels();
   teamOfThisThread().run(threads, [&](std::size_t t) {
     const std::size_t begin = ranges.begin(t), end = ranges.end(t);
     const double started = threads > 1 ? omp_get_wtime() : 0.0;
     driftOut_[t].clear();
-    driftRange(pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
+    driftRange(kernels, pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
     if (threads > 1) ranges.time(t) = omp_get_wtime() - started;
   });
   if (threads > 1) ranges.rebalance();
@@ -206,7 +207,8 @@ Simulation::DriftSummary Simulation::summarizeDrift(double invLength, bool apply
     summary.escaped = summary.escaped || out.escaped != 0;
     summary.maxPeculiar2 = std::max(summary.maxPeculiar2, out.maxPeculiar2);
     if (!applyEvents) continue;
-    for (const DriftEvent& e : out.events) {
+    for (std::size_t k = 0; k < out.eventCount; ++k) {
+      const DriftEvent& e = out.events[k];
       const auto i = static_cast<std::size_t>(e.index);
       setImageBit(i, awayFromCell(state_.unwrapY[i], invLength));
     }
@@ -301,7 +303,7 @@ void Simulation::advance(long long steps) {
   while (k < steps) {
     // the steps before the next reorder (a step whose index is a multiple of kReorderSteps)
     const long long clear = kReorderSteps - 1 - step_ % kReorderSteps;
-    if (!(FastestKernel::kPacked && recordsCurrent_ && clear > 0)) {
+    if (!(recordsCurrent_ && clear > 0)) {
       stepFast(false);
       ++k;
       continue;
@@ -323,7 +325,7 @@ template <class Potential>
 Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long long maxSteps) {
   const double dt = integrator_.dt, half = 0.5 * dt;
   const ForceParams fp{system_.damping, rate_};
-  PairForcePass<Potential, false, FastestKernel> shared(potential, fp, state_, box_, list_,
+  PairForcePass<Potential, false, PackedKernel> shared(potential, fp, state_, box_, list_,
                                                         pairBuffer_, nullptr, half, true,
                                                         ForceOutput::kBuffer);
   shared.prepare();
@@ -335,6 +337,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   const DriftArrays arrays{const_cast<double*>(std::as_const(pairBuffer_).records()),
                            pairBuffer_.force.data(), s.unwrapX.data(), s.unwrapY.data()};
   const std::uint64_t* bits = imageBits_.data();
+  const SimdKernels& kernels = engineKernels();
   const LeesEdwardsBox startBox = box_;
   const double startBound = displacementBound_;
   const bool startKick = kickPending_;
@@ -343,7 +346,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
   // Every thread takes the same decisions from the same data (read after a barrier) and keeps
   // the same copies of the box and the bound; thread 0's are kept at the end.
   team.run(static_cast<int>(nt), [&](std::size_t t) {
-    PairForcePass<Potential, false, FastestKernel> pass = shared;
+    PairForcePass<Potential, false, PackedKernel> pass = shared;
     LeesEdwardsBox box = startBox;
     double bound = startBound;
     bool pendingKick = startKick;
@@ -356,7 +359,7 @@ Simulation::TeamSteps Simulation::teamSteps(const Potential& potential, long lon
       const double started = nt > 1 ? omp_get_wtime() : 0.0;
       const DriftParams params = advanceStrain(box);
       driftOut_[t].clear();
-      driftRange(pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
+      driftRange(kernels, pendingKick, arrays, bits, params, begin, end, driftOut_[t]);
       pendingKick = false;
       if (nt > 1) seconds += omp_get_wtime() - started;
       team.barrier();

@@ -18,6 +18,7 @@
 
 #include "bench/particle/bench_args.hpp"
 #include "particle/initial_state.hpp"
+#include "particle/simd_path.hpp"
 #include "particle/simulation.hpp"
 
 using namespace rheoband::particle;
@@ -28,6 +29,24 @@ double peakRssBytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) * 1024.0;
+}
+
+// The CPU's model name (/proc/cpuinfo), recorded with every figure: machines differ.
+std::string cpuModel() {
+  std::FILE* f = std::fopen("/proc/cpuinfo", "r");
+  if (f == nullptr) return "unknown";
+  char line[512];
+  std::string model = "unknown";
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    const std::string text(line);
+    if (text.rfind("model name", 0) == 0) {
+      model = text.substr(text.find(':') + 2);
+      model.erase(model.find_last_not_of(" \n") + 1);
+      break;
+    }
+  }
+  std::fclose(f);
+  return model;
 }
 
 std::size_t stateBytes(const ParticleState& s) {
@@ -56,6 +75,14 @@ int main(int argc, char** argv) {
                       args)) {
     return 2;
   }
+  SimdPath path = SimdPath::kScalar;
+  try {
+    path = engineSimdPath();  // RHEOBAND_SIMD forces one
+  } catch (const SimdPathError& e) {
+    std::fprintf(stderr, "bench_particle: %s\n", e.what());
+    return 2;
+  }
+  const std::string cpu = cpuModel();
   std::vector<long long>& sizes = args.sizes;
   const std::vector<int>& threads = args.threads;
   if (sizes.empty()) sizes = {1000, 20000, 100000, 1000000};
@@ -83,11 +110,11 @@ int main(int argc, char** argv) {
       const double engineBytes =
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
       std::printf("%s\n",
-                  fmt::format("{{\"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
+                  fmt::format("{{\"cpu\": \"{}\", \"simd_path\": \"{}\", \"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
                               "\"list_builds\": {}, \"pairs_per_particle\": {:.2f}, \"max_pairs_per_particle\": {}, "
                               "\"engine_bytes_per_particle\": {:.0f}, "
                               "\"peak_rss_bytes_per_particle\": {:.0f}}}",
-                              n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
+                              cpu, simdPathName(path), n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
                               sim.neighborList().builds() - buildsBefore,
                               static_cast<double>(sim.neighborList().pairCount()) / n,
                               sim.neighborList().maxPairsPerParticle(), engineBytes / n,

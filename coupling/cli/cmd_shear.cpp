@@ -10,6 +10,7 @@
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
+#include "particle/simd_path.hpp"
 #ifdef RHEOBAND_HAVE_ANALYZE
 #include "particle/observables/non_affine_dynamics.hpp"
 #include "particle/observables/structure_factor.hpp"
@@ -70,6 +71,7 @@ void runShearCommand(const ShearCommand& cmd) {
     summary["ns_per_particle_step"] = result.nsPerParticleStep;
     summary["resumed"] = result.resumed;
     summary["threads"] = omp_get_max_threads();
+    summary["simd_path"] = particle::simdPathName(particle::engineSimdPath());
 #ifdef RHEOBAND_HAVE_ANALYZE
     if (wantSq) {
       const auto sq = structure.result();

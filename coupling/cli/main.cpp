@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
+#include "particle/simd_path.hpp"
 
 namespace rheoband::cli {
 
@@ -43,6 +44,12 @@ int main(int argc, char** argv) {
   rheoband::cli::registerPipeline(app);
   rheoband::cli::registerCompare(app);
 #endif
+  try {  // RHEOBAND_SIMD is checked before any work: a path this CPU lacks is an input error
+    rheoband::particle::engineSimdPath();
+  } catch (const rheoband::particle::SimdPathError& e) {
+    std::fprintf(stderr, "rheoband: error: %s\n", e.what());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

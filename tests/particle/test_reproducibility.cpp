@@ -1,5 +1,6 @@
-// Same scene and seed, same numbers: with 1 and 2 threads, and after a kill and a restart from
-// the last checkpoint.
+// Same scene and seed, same numbers: on every SIMD path, with 1, 2 and 13 threads, and after a
+// kill and a restart from the last checkpoint. Each test runs once per path; a path this CPU
+// lacks is reported as skipped.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 
 #include "particle/initial_state.hpp"
 #include "particle/shear_run.hpp"
+#include "particle/simd_path.hpp"
 #include "particle/simulation.hpp"
 #include "particle/threads.hpp"
 
@@ -51,9 +53,29 @@ void expectIdentical(const ShearRunResult& a, const ShearRunResult& b) {
   }
 }
 
+class Reproducibility : public testing::TestWithParam<SimdPath> {
+ protected:
+  void SetUp() override {
+    if (!cpuRunsSimdPath(GetParam())) {
+      GTEST_SKIP() << "this CPU lacks the " << simdPathName(GetParam()) << " path";
+    }
+    setEngineSimdPath(GetParam());
+  }
+  void TearDown() override { setEngineSimdPath(availableSimdPaths().back()); }
+};
+
 }  // namespace
 
-TEST(Reproducibility, OneTwoAndThirteenThreadsGiveIdenticalRuns) {
+// The run of a path equals that of the scalar path, the reference of the kernels.
+TEST_P(Reproducibility, EveryPathGivesTheScalarPathsRun) {
+  IntegratorParams ip;
+  const auto here = runShear(system(), ip, options());
+  setEngineSimdPath(SimdPath::kScalar);
+  const auto scalar = runShear(system(), ip, options());
+  expectIdentical(scalar, here);
+}
+
+TEST_P(Reproducibility, OneTwoAndThirteenThreadsGiveIdenticalRuns) {
   IntegratorParams ip;
   threadGrain() = 1;  // thread even this small system
   omp_set_num_threads(1);
@@ -69,9 +91,10 @@ TEST(Reproducibility, OneTwoAndThirteenThreadsGiveIdenticalRuns) {
   expectIdentical(one, many);
 }
 
-TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
+TEST_P(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
   IntegratorParams ip;
-  const auto dir = std::filesystem::temp_directory_path() / "rheoband_restart_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   (std::string("rheoband_restart_test_") + simdPathName(GetParam()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto full = runShear(system(), ip, options());
@@ -116,7 +139,7 @@ TEST(Reproducibility, ARunKilledAndRestartedEndsIdentical) {
 // applied at once. A run of sampled steps only and one of advance() chunks (ended by single
 // steps of either kind) agree bit for bit. Fails if the deferred kick, the records or the force
 // buffer drift from the state's arrays.
-TEST(Reproducibility, AdvanceGivesTheBitsOfSingleSteps) {
+TEST_P(Reproducibility, AdvanceGivesTheBitsOfSingleSteps) {
   const SystemParams p = system();
   IntegratorParams ip;
   ParticleState start = relaxedState(p, ip);
@@ -147,3 +170,9 @@ TEST(Reproducibility, AdvanceGivesTheBitsOfSingleSteps) {
     ASSERT_EQ(a.unwrapX[i], b.unwrapX[i]) << i;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryPath, Reproducibility,
+                         testing::Values(SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512),
+                         [](const testing::TestParamInfo<SimdPath>& param) {
+                           return std::string(simdPathName(param.param));
+                         });

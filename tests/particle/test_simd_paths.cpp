@@ -1,7 +1,8 @@
-// The AVX-512 pair kernel (packed records, pair_kernel_avx512.hpp) against the generic one:
-// the same forces, velocities after the half kick and blow-up detection, bit for bit, on sheared
-// random configurations across the y boundary, for both potentials. Built with -march=native;
-// skipped where the compiler does not target AVX-512.
+// Every SIMD path of the engine (simd_kernels.hpp: scalar, AVX2, AVX-512) against the generic
+// code: the packed pair kernel's forces, velocities after the half kick and blow-up detection on
+// sheared random configurations across the y boundary, for both potentials; the drift against
+// its reference loop; the list build's pairs. Bit for bit. Each test runs once per path; a path
+// this CPU lacks is reported as skipped.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,10 +16,26 @@
 #include "particle/initial_state.hpp"
 #include "particle/neighbor_list.hpp"
 #include "particle/pair_forces.hpp"
+#include "particle/simd_path.hpp"
 
 using namespace rheoband::particle;
 
 namespace {
+
+// A test of one SIMD path: skipped where the CPU lacks it; the engine runs it while the test does.
+class OnSimdPath : public testing::TestWithParam<SimdPath> {
+ protected:
+  void SetUp() override {
+    if (!cpuRunsSimdPath(GetParam())) {
+      GTEST_SKIP() << "this CPU lacks the " << simdPathName(GetParam()) << " path";
+    }
+    setEngineSimdPath(GetParam());
+  }
+  void TearDown() override { setEngineSimdPath(availableSimdPaths().back()); }
+};
+std::string pathName(const testing::TestParamInfo<SimdPath>& info) {
+  return simdPathName(info.param);
+}
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
@@ -70,8 +87,7 @@ void expectSameBits(const Potential& pot, double strain, double rate, int thread
 
 }  // namespace
 
-TEST(PairKernelSimd, PackedKernelGivesTheGenericKernelsBits) {
-#if defined(__AVX512F__)
+TEST_P(OnSimdPath, PackedKernelGivesTheGenericKernelsBits) {
   for (double strain : {0.0, 0.31, 0.5, -0.77}) {
     for (int threads : {1, 3}) {
       expectSameBits(SoftAttraction{0.05}, strain, 0.02, threads);
@@ -80,9 +96,6 @@ TEST(PairKernelSimd, PackedKernelGivesTheGenericKernelsBits) {
       expectSameBits(SoftAttraction{0.05}, strain, 0.02, threads, true);
     }
   }
-#else
-  GTEST_SKIP() << "the compiler does not target AVX-512 here: the packed kernel is not built";
-#endif
 }
 
 namespace {
@@ -120,11 +133,11 @@ struct DriftCase {
   }
 };
 
-// The fast drift (driftRecords or, with simd, driftRecordsSimd; then driftUnwrapped) against
-// driftReference on [begin, end).
+// The fast drift (the path's driftRecords, then driftUnwrapped) against driftReference on
+// [begin, end).
 template <bool kPendingKick>
 void expectSameDrift(DriftCase reference, DriftCase fast, std::size_t begin, std::size_t end,
-                     double offset, bool expectEscape, bool simd) {
+                     double offset, bool expectEscape, const SimdKernels& kernels) {
   const DriftParams p{0.5, 0.25, 10.0, offset, 0.3, 0.1, 0.15, 0.03};
   // the largest squared peculiar velocity, (vx - rate (y - L/2), vy) at the half step
   double expectedW2 = 0.0;
@@ -147,20 +160,16 @@ void expectSameDrift(DriftCase reference, DriftCase fast, std::size_t begin, std
                                maxW2);
   const std::vector<std::uint64_t> bits = fast.imageBits(p.invLength);
   DriftOutput out;
-  if (simd) {
-#if defined(__AVX512F__)
-    driftRecordsSimd<kPendingKick>(fast.records.data(), fast.force.data(), p, begin, end, out);
-#endif
-  } else {
-    driftRecords<kPendingKick>(fast.records.data(), fast.force.data(), p, begin, end, out);
-  }
-  driftUnwrapped(fast.ux.data(), fast.uy.data(), bits.data(), p, begin, end, out.events);
+  driftRange(kernels, kPendingKick, fast.arrays(), bits.data(), p, begin, end, out);
+  ASSERT_EQ(kernels.path, engineSimdPath());
+  const std::vector<DriftEvent> events(out.events.begin(),
+                                       out.events.begin() + static_cast<long>(out.eventCount));
   EXPECT_EQ(escaped, expectEscape ? 1 : 0);
   EXPECT_EQ(escaped, out.escaped);
   EXPECT_TRUE(sameBits(maxW2, out.maxPeculiar2)) << maxW2 << " " << out.maxPeculiar2;
   if (!expectEscape) {
-    EXPECT_GT(out.events.size(), (end - begin) / 50) << "the case must exercise the crossings and wraps";
-    EXPECT_TRUE(std::is_sorted(out.events.begin(), out.events.end(),
+    EXPECT_GT(events.size(), (end - begin) / 50) << "the case must exercise the crossings and wraps";
+    EXPECT_TRUE(std::is_sorted(events.begin(), events.end(),
                                [](const DriftEvent& a, const DriftEvent& b) { return a.index < b.index; }));
     EXPECT_EQ(maxW2, expectedW2);
   }
@@ -180,7 +189,7 @@ void expectSameDrift(DriftCase reference, DriftCase fast, std::size_t begin, std
 // coordinates: positions, velocities (with the pending kick and the velocity jump across y),
 // unwrapped coordinates, the largest peculiar velocity and the blow-up flag, bit for bit;
 // ranges that start and end inside a vector (and inside a word of the image bits).
-TEST(DriftSimd, GivesTheReferenceBits) {
+TEST_P(OnSimdPath, DriftGivesTheReferenceBits) {
   const DriftCase plain(1013, 7);
   std::size_t crossings = 0;  // the case must exercise the remap
   for (std::size_t i = 0; i < 1013; ++i) {
@@ -189,12 +198,8 @@ TEST(DriftSimd, GivesTheReferenceBits) {
     crossings += (y < 0.0 || y >= 10.0) ? 1 : 0;
   }
   ASSERT_GT(crossings, 30u);
-#if defined(__AVX512F__)
-  const bool paths[] = {false, true};
-#else
-  const bool paths[] = {false};
-#endif
-  for (bool simd : paths) {
+  const SimdKernels& simd = engineKernels();
+  {
     for (double offset : {3.7, -2.1}) {
       expectSameDrift<true>(plain, plain, 3, 1013, offset, false, simd);
       expectSameDrift<false>(plain, plain, 0, 1000, offset, false, simd);
@@ -212,7 +217,7 @@ TEST(DriftSimd, GivesTheReferenceBits) {
 // The thread ranges follow the cores' measured speeds, so the sums must not depend on them:
 // forces (and the pair sums of a sampled step) with skewed ranges, including a thread of one
 // particle and ranges that cut through a chunk, equal those of one thread bit for bit.
-TEST(ThreadRanges, AnyPartitionGivesTheOneThreadBits) {
+TEST_P(OnSimdPath, AnyPartitionOfThreadsGivesTheOneThreadBits) {
   SystemParams p;
   p.n = 3001;
   p.phi = 0.82;
@@ -241,7 +246,7 @@ TEST(ThreadRanges, AnyPartitionGivesTheOneThreadBits) {
     if (sample) {
       computePairForces<SoftAttraction, true>(pot, fp, copy, box, list, buffer, &sums, 0.01);
     } else {
-      computePairForces<SoftAttraction, false, FastestKernel>(pot, fp, copy, box, list, buffer,
+      computePairForces<SoftAttraction, false, PackedKernel>(pot, fp, copy, box, list, buffer,
                                                               nullptr, 0.01);
     }
     EXPECT_EQ(buffer.ranges.bounds, bounds.empty() ? buffer.ranges.bounds : bounds);
@@ -267,3 +272,33 @@ TEST(ThreadRanges, AnyPartitionGivesTheOneThreadBits) {
   threadGrain() = 8192;
   omp_set_num_threads(2);
 }
+
+// The list build's candidate test on the path: the same pairs as the scalar path's, in a sheared
+// box across both boundaries.
+TEST_P(OnSimdPath, ListBuildGivesTheScalarPathsPairs) {
+  SystemParams p;
+  p.n = 2003;
+  p.phi = 0.8;
+  p.seed = 3;
+  const ParticleState start = randomState(p);
+  LeesEdwardsBox box(boxLength(p));
+  box.setStrain(0.43);
+  auto pairsOn = [&](SimdPath path) {
+    setEngineSimdPath(path);
+    ParticleState s = start;
+    NeighborList list(1.04, 0.3);
+    list.build(s, box, true);
+    std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+    for (std::size_t k = 0; k < list.pairCount(); ++k)
+      pairs.emplace_back(list.pairFirst()[k], list.pairSecond()[k]);
+    return pairs;
+  };
+  const auto scalar = pairsOn(SimdPath::kScalar);
+  const auto here = pairsOn(GetParam());
+  EXPECT_GT(scalar.size(), 2 * start.size());
+  EXPECT_EQ(scalar, here);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryPath, OnSimdPath,
+                         testing::Values(SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512),
+                         pathName);
