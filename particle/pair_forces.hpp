@@ -406,12 +406,20 @@ class PairForcePass {
         const double* __restrict nearForce = chunkForce;
         const std::int32_t* __restrict nearPair = out.nearPair.data();
         const std::int32_t* __restrict first = list.pairFirst();
+        // The pairs of a particle as first are consecutive here and nothing else adds to it
+        // meanwhile, so its sum runs in a register (0 + f1 + f2 ..., the order of the walk) and
+        // is stored after every pair: no read-modify-write of memory chains pair to pair.
+        std::size_t current = end;  // no particle yet
+        Vec2 own = {0.0, 0.0};
         for (std::size_t c = 0; c < near; ++c) {
           const Vec2 f = load2(nearForce + 2 * c);
           const auto p = static_cast<std::size_t>(nearPair[c]);
           const auto i = static_cast<std::size_t>(first[p]);
           const auto j = static_cast<std::size_t>(second[p]);
-          store2(force + 2 * i, load2(force + 2 * i) + f);
+          const Vec2 zero = {0.0, 0.0};
+          own = (i == current ? own : zero) + f;
+          current = i;
+          store2(force + 2 * i, own);
           if (j < end) {
             store2(force + 2 * j, load2(force + 2 * j) - f);
           } else {

@@ -1,8 +1,9 @@
 // The AVX2 path of simd_kernels.hpp (built with -mavx2; run only where cpuid reports AVX2), four
 // pairs or particles per vector. Same operations in the same order as the scalar path, so the
 // same bits. AVX2 has no compress store and slow gathers on several cores (Zen 2/3 among them):
-// a pair's two records are read with one 32-byte load each and transposed in registers, and the
-// near pairs are packed with a permutation from a 16-entry table indexed by the lane mask.
+// a pair's two records are read with one 32-byte load each, subtracted, and the four differences
+// transposed in registers; the near pairs are packed with a permutation from a 16-entry table
+// indexed by the lane mask.
 #include <immintrin.h>
 
 #include <algorithm>
@@ -17,22 +18,25 @@ namespace rheoband::particle {
 
 namespace {
 
-// Lane permutations that move the lanes set in a 4-bit mask to the front, in order: for four
-// doubles (eight 32-bit halves) and for four 32-bit integers.
+// Lane permutations that move the lanes set in a 4-bit mask to the front: in decreasing lane
+// order for the near pairs (the list is walked backwards), for four doubles (eight 32-bit halves)
+// and four 32-bit integers; in increasing order for the list build's candidates.
 struct CompressTables {
-  alignas(32) std::int32_t doubles[16][8];
+  alignas(32) std::int32_t doublesReversed[16][8];
+  alignas(32) std::int32_t intsReversed[16][8];
   alignas(32) std::int32_t ints[16][8];
 };
 constexpr CompressTables makeCompressTables() {
   CompressTables t{};
   for (int mask = 0; mask < 16; ++mask) {
-    int k = 0;
+    int k = 0, kr = 0;
     for (int lane = 0; lane < 4; ++lane) {
-      if ((mask >> lane) & 1) {
-        t.doubles[mask][2 * k] = 2 * lane;
-        t.doubles[mask][2 * k + 1] = 2 * lane + 1;
-        t.ints[mask][k] = lane;
-        ++k;
+      if ((mask >> lane) & 1) t.ints[mask][k++] = lane;
+      const int down = 3 - lane;
+      if ((mask >> down) & 1) {
+        t.doublesReversed[mask][2 * kr] = 2 * down;
+        t.doublesReversed[mask][2 * kr + 1] = 2 * down + 1;
+        t.intsReversed[mask][kr++] = down;
       }
     }
   }
@@ -67,22 +71,24 @@ struct MinimumImage4 {
   }
 };
 
-// Four records (x, y, vx, vy) at rec + 4 idx[3 - l] as four vectors of the lanes l (reversed:
-// the selection walks backwards).
-inline void loadRecordsReversed(const double* rec, const std::int32_t* idx, __m256d& x,
-                                __m256d& y, __m256d& vx, __m256d& vy) {
-  const __m256d r0 = _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[3]));
-  const __m256d r1 = _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[2]));
-  const __m256d r2 = _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[1]));
-  const __m256d r3 = _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(idx[0]));
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1);  // x0 x1 vx0 vx1
-  const __m256d t1 = _mm256_unpackhi_pd(r0, r1);  // y0 y1 vy0 vy1
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);  // x2 x3 vx2 vx3
-  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
-  x = _mm256_permute2f128_pd(t0, t2, 0x20);
-  vx = _mm256_permute2f128_pd(t0, t2, 0x31);
-  y = _mm256_permute2f128_pd(t1, t3, 0x20);
-  vy = _mm256_permute2f128_pd(t1, t3, 0x31);
+// (x_i - x_j, y_i - y_j, vx_i - vx_j, vy_i - vy_j) of pairs (i[l], j[l]), l = 0..3, as four
+// vectors of the lanes l: the records' differences first (one subtraction per pair), then one
+// transpose in registers. The same subtractions as element by element.
+inline void recordDifferences(const double* rec, const std::int32_t* i, const std::int32_t* j,
+                              __m256d& dx, __m256d& dy, __m256d& dvx, __m256d& dvy) {
+  auto difference = [&](int l) {
+    return _mm256_sub_pd(_mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(i[l])),
+                         _mm256_load_pd(rec + 4 * static_cast<std::ptrdiff_t>(j[l])));
+  };
+  const __m256d d0 = difference(0), d1 = difference(1), d2 = difference(2), d3 = difference(3);
+  const __m256d t0 = _mm256_unpacklo_pd(d0, d1);  // dx0 dx1 dvx0 dvx1
+  const __m256d t1 = _mm256_unpackhi_pd(d0, d1);  // dy0 dy1 dvy0 dvy1
+  const __m256d t2 = _mm256_unpacklo_pd(d2, d3);  // dx2 dx3 dvx2 dvx3
+  const __m256d t3 = _mm256_unpackhi_pd(d2, d3);
+  dx = _mm256_permute2f128_pd(t0, t2, 0x20);
+  dvx = _mm256_permute2f128_pd(t0, t2, 0x31);
+  dy = _mm256_permute2f128_pd(t1, t3, 0x20);
+  dvy = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 
 std::size_t selectNearPairsAvx2(const NearPairInput& in, std::size_t begin, std::size_t end,
@@ -94,18 +100,31 @@ std::size_t selectNearPairsAvx2(const NearPairInput& in, std::size_t begin, std:
   const std::uint8_t* codes = in.pairCode;
   const __m256 codeDiameter =
       codes != nullptr ? _mm256_castpd_ps(_mm256_loadu_pd(in.codeDiameter)) : _mm256_setzero_ps();
-  const __m128i lane = _mm_set_epi32(0, 1, 2, 3);  // pair p + 3 - l in lane l
+  const __m128i lane = _mm_set_epi32(3, 2, 1, 0);  // pair p + l in lane l
+  // (local copies: the stores through them cannot alias the struct, so they are not reloaded)
+  double* __restrict nearDx = out.dx;
+  double* __restrict nearDy = out.dy;
+  double* __restrict nearDvx = out.dvx;
+  double* __restrict nearDvy = out.dvy;
+  double* __restrict nearD = out.d;
+  std::int32_t* __restrict nearPair = out.pair;
+  const double* records = in.records;
+  const std::int32_t* first = in.first;
+  const std::int32_t* second = in.second;
+  const double* pairDiameter = in.pairDiameter;
+  const std::size_t pairCount = in.pairCount;
   std::size_t count = 0;
-  // the vectors start at begin + 4 k, as in a forward walk; the last one may be partial
+  // the vectors start at begin + 4 k, as in a forward walk, and are walked backwards (the last
+  // one may be partial); the near pairs leave each vector in decreasing lane order
   for (std::size_t p = begin + (end - 1 - begin) / 4 * 4;; p -= 4) {
     const auto lanes = static_cast<unsigned>(std::min<std::size_t>(4, end - p));
-    const unsigned active = (0xfu << (4 - lanes)) & 0xfu;  // lanes 4 - lanes .. 3
-    const std::int32_t* ii = in.first + p;
-    const std::int32_t* jj = in.second + p;
+    const unsigned active = (1u << lanes) - 1u;
+    const std::int32_t* ii = first + p;
+    const std::int32_t* jj = second + p;
     alignas(16) std::int32_t iiLast[4], jjLast[4];
     alignas(32) double dLast[4];
-    const double* dd = in.pairDiameter + p;
-    if (p + 4 > in.pairCount) {  // the list's last vector: spare lanes repeat its last pair
+    const double* dd = pairDiameter + p;
+    if (p + 4 > pairCount) {  // the list's last vector: spare lanes repeat its last pair
       for (unsigned l = 0; l < 4; ++l) {
         const unsigned q = std::min(l, lanes - 1);
         iiLast[l] = ii[q];
@@ -116,44 +135,40 @@ std::size_t selectNearPairsAvx2(const NearPairInput& in, std::size_t begin, std:
       jj = jjLast;
       dd = dLast;
     }
-    __m256d xi, yi, vxi, vyi, xj, yj, vxj, vyj;
-    loadRecordsReversed(in.records, ii, xi, yi, vxi, vyi);
-    loadRecordsReversed(in.records, jj, xj, yj, vxj, vyj);
+    __m256d dx, dy, dvxPlain, dvy;
+    recordDifferences(records, ii, jj, dx, dy, dvxPlain, dvy);
     __m256d dij;
     if (codes != nullptr) {  // d_ij from the pair's one-byte code (8 spare codes: no overread)
-      std::uint32_t four;
+      std::int32_t four;
       std::memcpy(&four, codes + p, sizeof four);
-      const __m256i code = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(
-          static_cast<int>(__builtin_bswap32(four))));  // reversed lanes
+      const __m256i code = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(four));
       const __m256i low = _mm256_slli_epi64(code, 1);  // halves 2 c and 2 c + 1 of entry c
       const __m256i halves = _mm256_or_si256(
           low, _mm256_slli_epi64(_mm256_add_epi64(low, _mm256_set1_epi64x(1)), 32));
       dij = _mm256_castps_pd(_mm256_permutevar8x32_ps(codeDiameter, halves));
     } else {
-      dij = _mm256_permute4x64_pd(_mm256_loadu_pd(dd), 0x1b);  // reversed lanes
+      dij = _mm256_loadu_pd(dd);
     }
-    __m256d dx = _mm256_sub_pd(xi, xj), dy = _mm256_sub_pd(yi, yj);
     const __m256d shiftY = image.apply(dx, dy);
     const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d rc = _mm256_mul_pd(cut, dij);
-    const unsigned inside =
-        static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rc, rc), _CMP_LT_OQ))) &
-        active;
+    const unsigned inside = static_cast<unsigned>(_mm256_movemask_pd(
+                                _mm256_cmp_pd(r2, _mm256_mul_pd(rc, rc), _CMP_LT_OQ))) &
+                            active;
     // stored whatever the mask (no branch: about a fifth of the vectors hold no near pair, at
     // random, and the mispredictions cost more than the stores)
-    const __m256d dvx = _mm256_sub_pd(_mm256_sub_pd(vxi, vxj), _mm256_mul_pd(shiftY, jump));
-    const __m256d dvy = _mm256_sub_pd(vyi, vyj);
+    const __m256d dvx = _mm256_sub_pd(dvxPlain, _mm256_mul_pd(shiftY, jump));
     const __m256i perm =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.doubles[inside]));
-    _mm256_storeu_pd(out.dx + count, compress(dx, perm));
-    _mm256_storeu_pd(out.dy + count, compress(dy, perm));
-    _mm256_storeu_pd(out.dvx + count, compress(dvx, perm));
-    _mm256_storeu_pd(out.dvy + count, compress(dvy, perm));
-    _mm256_storeu_pd(out.d + count, compress(dij, perm));
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.doublesReversed[inside]));
+    _mm256_storeu_pd(nearDx + count, compress(dx, perm));
+    _mm256_storeu_pd(nearDy + count, compress(dy, perm));
+    _mm256_storeu_pd(nearDvx + count, compress(dvx, perm));
+    _mm256_storeu_pd(nearDvy + count, compress(dvy, perm));
+    _mm256_storeu_pd(nearD + count, compress(dij, perm));
     const __m128i pairIndex = _mm_add_epi32(_mm_set1_epi32(static_cast<std::int32_t>(p)), lane);
     const __m256i intPerm =
-        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.ints[inside]));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out.pair + count),
+        _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.intsReversed[inside]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(nearPair + count),
                      _mm256_castsi256_si128(
                          _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(pairIndex), intPerm)));
     count += static_cast<std::size_t>(__builtin_popcount(inside));
@@ -336,18 +351,23 @@ std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c,
   const __m256d cut = _mm256_set1_pd(s.cutoffFactor), skin = _mm256_set1_pd(s.skin);
   const __m256d halfOne = _mm256_set1_pd(0.5);
   const __m128i self = _mm_set1_epi32(s.self);
+  const __m128i laneIndex = _mm_set_epi32(3, 2, 1, 0);
   std::size_t found = 0;
-  int k = begin;
-  for (; k + 4 <= end; k += 4) {
-    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c.index + k));
-    __m256d dx = _mm256_sub_pd(xi, _mm256_loadu_pd(c.x + k));
-    __m256d dy = _mm256_sub_pd(yi, _mm256_loadu_pd(c.y + k));
+  for (int k = begin; k < end; k += 4) {
+    // the last vector may be partial: masked loads (no read past the arrays) and a masked keep
+    const __m128i active32 = _mm_cmplt_epi32(laneIndex, _mm_set1_epi32(end - k));
+    const __m256i active64 = _mm256_cvtepi32_epi64(active32);
+    const __m128i j = _mm_maskload_epi32(c.index + k, active32);
+    __m256d dx = _mm256_sub_pd(xi, _mm256_maskload_pd(c.x + k, active64));
+    __m256d dy = _mm256_sub_pd(yi, _mm256_maskload_pd(c.y + k, active64));
     image.apply(dx, dy);
-    const __m256d dij = _mm256_mul_pd(halfOne, _mm256_add_pd(di, _mm256_loadu_pd(c.d + k)));
+    const __m256d dij =
+        _mm256_mul_pd(halfOne, _mm256_add_pd(di, _mm256_maskload_pd(c.d + k, active64)));
     const __m256d rl = _mm256_add_pd(_mm256_mul_pd(dij, cut), skin);
     const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const int near = _mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rl, rl), _CMP_LT_OQ));
-    const int higher = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(j, self)));
+    const int higher =
+        _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(_mm_cmpgt_epi32(j, self), active32)));
     const int keep = near & higher;
     const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.ints[keep]));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + found),
@@ -355,7 +375,7 @@ std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c,
                          _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(j), perm)));
     found += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
   }
-  return found + scalarKernels().keepListCandidates(s, c, k, end, out + found);
+  return found;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // (simd_kernels_*.cpp, each built for its own target); the path is chosen once, at start-up,
 // from cpuid: the widest the CPU offers, or the one RHEOBAND_SIMD=scalar|avx2|avx512 forces.
 // Every path gives the same bits (docs/architecture.md, "SIMD paths").
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,5 +30,6 @@ SimdPath engineSimdPath();
 void setEngineSimdPath(SimdPath path);
 // "scalar", "avx2" or "avx512" to the path; throws SimdPathError naming what is allowed.
 SimdPath parseSimdPath(const std::string& name);
+inline std::ostream& operator<<(std::ostream& os, SimdPath path) { return os << simdPathName(path); }
 
 }  // namespace rheoband::particle

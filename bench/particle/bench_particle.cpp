@@ -1,10 +1,12 @@
 // Engine speed: ns per particle-step and memory per particle at the state point
 // (phi = 0.75, u = 2e-4, rate = 1e-4, dt = 0.02, b = 2), for several N and thread counts.
-// Prints one JSON object per line.
+// Prints one JSON object per line: wall-time ns per particle-step, and CPU-time ns (a steadier
+// figure on a loaded machine with one thread).
 // Usage: bench_particle [N ...] [--threads 1,2] [--work particle-steps] [--warmup steps]
 //                       [--u U] [--skin S] [--phi PHI] [--rate RATE] [--dt DT] [--damping B]
 // (the last four for other state points, e.g. the default pipeline's large runs)
 #include <sys/resource.h>
+#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -29,6 +31,14 @@ double peakRssBytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) * 1024.0;
+}
+
+// CPU seconds of the process (all threads): on a loaded machine, with one thread, a steadier
+// figure than the wall time (which counts the time the process waited for the core).
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // The CPU's model name (/proc/cpuinfo), recorded with every figure: machines differ.
@@ -104,17 +114,20 @@ int main(int argc, char** argv) {
       sim.computeForces(false);
       sim.advance(warmupSteps);
       const long long buildsBefore = sim.neighborList().builds();
+      const double cpu0 = processCpuSeconds();
       const auto t0 = std::chrono::steady_clock::now();
       sim.advance(steps);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpuSeconds = processCpuSeconds() - cpu0;
       const double engineBytes =
           static_cast<double>(stateBytes(sim.state()) + sim.neighborList().memoryBytes());
       std::printf("%s\n",
-                  fmt::format("{{\"cpu\": \"{}\", \"simd_path\": \"{}\", \"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, "
+                  fmt::format("{{\"cpu\": \"{}\", \"simd_path\": \"{}\", \"n\": {}, \"skin\": {}, \"threads\": {}, \"steps\": {}, \"ns_per_particle_step\": {:.2f}, \"cpu_ns_per_particle_step\": {:.2f}, "
                               "\"list_builds\": {}, \"pairs_per_particle\": {:.2f}, \"max_pairs_per_particle\": {}, "
                               "\"engine_bytes_per_particle\": {:.0f}, "
                               "\"peak_rss_bytes_per_particle\": {:.0f}}}",
                               cpu, simdPathName(path), n, skin, t, steps, wall * 1e9 / (static_cast<double>(steps) * n),
+                              cpuSeconds * 1e9 / (static_cast<double>(steps) * n),
                               sim.neighborList().builds() - buildsBefore,
                               static_cast<double>(sim.neighborList().pairCount()) / n,
                               sim.neighborList().maxPairsPerParticle(), engineBytes / n,
