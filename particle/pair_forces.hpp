@@ -392,15 +392,15 @@ class PairForcePass {
         // the near pairs, in decreasing list order, give every particle the one-thread order.
         out.reserveNear(p1 - p0);
         const NearPairs nearPairs = out.near();
-        const std::size_t near = kernels_->selectNearPairs(nearInput, p0, p1, nearPairs);
         double* chunkForce = out.force.data();
+        std::size_t near = 0;
         if constexpr (std::is_same_v<Potential, SoftAttraction>) {
-          minXOut = std::min(minXOut, kernels_->attractiveForces(potential.u, fp.damping, near,
-                                                                 nearPairs, chunkForce));
+          near = kernels_->attractivePairs(potential.u, fp.damping, nearInput, p0, p1, nearPairs,
+                                           chunkForce, minXOut);
         } else {
           static_assert(std::is_same_v<Potential, HarmonicRepulsion>);
-          minXOut =
-              std::min(minXOut, kernels_->repulsiveForces(fp.damping, near, nearPairs, chunkForce));
+          near = kernels_->repulsivePairs(fp.damping, nearInput, p0, p1, nearPairs, chunkForce,
+                                          minXOut);
         }
         std::fill(force + 2 * i0, force + 2 * i1, 0.0);
         const double* __restrict nearForce = chunkForce;

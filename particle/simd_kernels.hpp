@@ -16,7 +16,7 @@
 
 namespace rheoband::particle {
 
-// Pass 1 of the packed pair kernel: the listed pairs and the particles' records.
+// The packed pair kernel's input: the listed pairs and the particles' records.
 struct NearPairInput {
   const double* records;  // (x, y, vx, vy) per particle, 32-byte aligned
   const std::int32_t *first, *second;
@@ -28,8 +28,10 @@ struct NearPairInput {
   double cutoffFactor;  // pair cutoff in units of d_ij
   double jump;          // velocity of the image one period up
 };
-// The near pairs of a chunk (inside the cutoff), in decreasing list order. Each array has room
-// for the chunk's listed pairs plus 8 spare slots (whole-vector stores and padded tails).
+// Scratch of the packed pair kernel for a chunk: the list indices of its near pairs (inside the
+// cutoff) and, for kernels that select first and compute after, their separations, relative
+// velocities and d_ij. Each array has room for the chunk's listed pairs plus 8 spare slots
+// (whole-vector stores and padded tails).
 struct NearPairs {
   std::int32_t* pair;
   double *dx, *dy, *dvx, *dvy, *d;
@@ -63,16 +65,18 @@ struct ListSearch {
 
 struct SimdKernels {
   SimdPath path;
-  // Pairs [begin, end) of the half list inside the cutoff into out, walked backwards; returns
-  // their count.
-  std::size_t (*selectNearPairs)(const NearPairInput& in, std::size_t begin, std::size_t end,
-                                 const NearPairs& out);
-  // Forces of `count` near pairs into force ((fx, fy) of near pair c at 2 c, 2 c + 1; room for
-  // 8 spare pairs); returns the smallest r / d_ij. Harmonic repulsion (u = 0) or eq. (1), u > 0.
-  double (*repulsiveForces)(double damping, std::size_t count, const NearPairs& near,
-                            double* force);
-  double (*attractiveForces)(double u, double damping, std::size_t count, const NearPairs& near,
-                             double* force);
+  // The packed pair kernel: the pairs [begin, end) of the half list, walked backwards; those
+  // inside the cutoff leave their list index in scratch.pair and their force on the first
+  // particle in force ((fx, fy) of near pair c at 2 c, 2 c + 1), in decreasing list order.
+  // Returns their count; minX becomes the smaller of itself and the pairs' smallest r / d_ij.
+  // scratch and force have room for end - begin + 8 pairs. Harmonic repulsion (u = 0) or
+  // eq. (1), u > 0.
+  std::size_t (*repulsivePairs)(double damping, const NearPairInput& in, std::size_t begin,
+                                std::size_t end, const NearPairs& scratch, double* force,
+                                double& minX);
+  std::size_t (*attractivePairs)(double u, double damping, const NearPairInput& in,
+                                 std::size_t begin, std::size_t end, const NearPairs& scratch,
+                                 double* force, double& minX);
   // The drift of the records of [begin, end) (drift.hpp, driftRecords), with or without the
   // pending closing kick; events in increasing index.
   DriftRecordsResult (*driftRecords)(bool pendingKick, double* records, const double* force,

@@ -237,13 +237,28 @@ double nearPairForcesAvx2(const Potential& pot, double damping, std::size_t coun
   return std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
 }
 
-double repulsiveForcesAvx2(double damping, std::size_t count, const NearPairs& near,
-                           double* force) {
-  return nearPairForcesAvx2(HarmonicRepulsion{}, damping, count, near, force);
+// Two passes: the near pairs selected and packed (their separations, relative velocities and
+// d_ij), then their forces on full vectors. One pass that computes every listed pair's force
+// and packs only the forces executes as many instructions (more square roots and divisions,
+// fewer permutations and stores) and was no faster.
+template <class Potential>
+std::size_t pairForcesAvx2(const Potential& pot, double damping, const NearPairInput& in,
+                           std::size_t begin, std::size_t end, const NearPairs& scratch,
+                           double* force, double& minX) {
+  const std::size_t near = selectNearPairsAvx2(in, begin, end, scratch);
+  minX = std::min(minX, nearPairForcesAvx2(pot, damping, near, scratch, force));
+  return near;
 }
-double attractiveForcesAvx2(double u, double damping, std::size_t count, const NearPairs& near,
-                            double* force) {
-  return nearPairForcesAvx2(SoftAttraction{u}, damping, count, near, force);
+
+std::size_t repulsivePairsAvx2(double damping, const NearPairInput& in, std::size_t begin,
+                               std::size_t end, const NearPairs& scratch, double* force,
+                               double& minX) {
+  return pairForcesAvx2(HarmonicRepulsion{}, damping, in, begin, end, scratch, force, minX);
+}
+std::size_t attractivePairsAvx2(double u, double damping, const NearPairInput& in,
+                                std::size_t begin, std::size_t end, const NearPairs& scratch,
+                                double* force, double& minX) {
+  return pairForcesAvx2(SoftAttraction{u}, damping, in, begin, end, scratch, force, minX);
 }
 
 // Four records (x, y, vx, vy) per step of the loop, transposed to x, y, vx, vy vectors and back.
@@ -381,8 +396,7 @@ std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c,
 }  // namespace
 
 const SimdKernels& avx2Kernels() {
-  static const SimdKernels kernels{SimdPath::kAvx2,      selectNearPairsAvx2,
-                                   repulsiveForcesAvx2,  attractiveForcesAvx2,
+  static const SimdKernels kernels{SimdPath::kAvx2, repulsivePairsAvx2, attractivePairsAvx2,
                                    driftRecordsAvx2Path, keepListCandidatesAvx2};
   return kernels;
 }

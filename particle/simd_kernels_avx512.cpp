@@ -214,13 +214,24 @@ double nearPairForcesAvx512(const Potential& pot, double damping, std::size_t co
   return _mm512_reduce_min_pd(minX);
 }
 
-double repulsiveForcesAvx512(double damping, std::size_t count, const NearPairs& near,
-                             double* force) {
-  return nearPairForcesAvx512(HarmonicRepulsion{}, damping, count, near, force);
+// Two passes: the near pairs selected (compress stores), then their forces on full vectors.
+template <class Potential>
+std::size_t pairForcesAvx512(const Potential& pot, double damping, const NearPairInput& in,
+                             std::size_t begin, std::size_t end, const NearPairs& scratch,
+                             double* force, double& minX) {
+  const std::size_t near = selectNearPairsAvx512(in, begin, end, scratch);
+  minX = std::min(minX, nearPairForcesAvx512(pot, damping, near, scratch, force));
+  return near;
 }
-double attractiveForcesAvx512(double u, double damping, std::size_t count, const NearPairs& near,
-                              double* force) {
-  return nearPairForcesAvx512(SoftAttraction{u}, damping, count, near, force);
+std::size_t repulsivePairsAvx512(double damping, const NearPairInput& in, std::size_t begin,
+                                 std::size_t end, const NearPairs& scratch, double* force,
+                                 double& minX) {
+  return pairForcesAvx512(HarmonicRepulsion{}, damping, in, begin, end, scratch, force, minX);
+}
+std::size_t attractivePairsAvx512(double u, double damping, const NearPairInput& in,
+                                  std::size_t begin, std::size_t end, const NearPairs& scratch,
+                                  double* force, double& minX) {
+  return pairForcesAvx512(SoftAttraction{u}, damping, in, begin, end, scratch, force, minX);
 }
 
 template <bool kPendingKick>
@@ -357,8 +368,7 @@ std::size_t keepListCandidatesAvx512(const ListSearch& s, const ListCandidates& 
 }  // namespace
 
 const SimdKernels& avx512Kernels() {
-  static const SimdKernels kernels{SimdPath::kAvx512,      selectNearPairsAvx512,
-                                   repulsiveForcesAvx512,  attractiveForcesAvx512,
+  static const SimdKernels kernels{SimdPath::kAvx512, repulsivePairsAvx512, attractivePairsAvx512,
                                    driftRecordsAvx512Path, keepListCandidatesAvx512};
   return kernels;
 }

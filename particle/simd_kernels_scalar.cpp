@@ -1,7 +1,6 @@
 // The scalar path of simd_kernels.hpp, built for the baseline target: the reference every vector
-// path matches bit for bit, and the engine on a CPU without AVX2. Each loop is branch-free (a
-// kept pair or candidate advances the count): which pairs pass is unpredictable, and
-// mispredictions would dominate.
+// path matches bit for bit, and the engine on a CPU without AVX2. The list build's test is
+// branch-free (a kept candidate advances the count): which candidates pass is unpredictable.
 #include <algorithm>
 #include <cmath>
 
@@ -14,11 +13,17 @@ namespace rheoband::particle {
 
 namespace {
 
-std::size_t selectNearPairsScalar(const NearPairInput& in, std::size_t begin, std::size_t end,
-                                  const NearPairs& out) {
+// The generic kernel's arithmetic (pair_forces.hpp, pairKernel), term by term, on each listed
+// pair; the pairs inside the cutoff are kept.
+template <class Potential>
+std::size_t nearPairForcesScalar(const Potential& pot, double b, const NearPairInput& in,
+                                 std::size_t begin, std::size_t end, const NearPairs& scratch,
+                                 double* __restrict force, double& minXOut) {
   const LeesEdwardsBox box = in.box;
   const double* __restrict rec = in.records;
+  std::int32_t* __restrict nearPair = scratch.pair;
   const double cut = in.cutoffFactor, jump = in.jump;
+  double minX = minXOut;
   std::size_t count = 0;
   for (std::size_t p = end; p-- > begin;) {
     const auto i = static_cast<std::size_t>(in.first[p]);
@@ -27,47 +32,35 @@ std::size_t selectNearPairsScalar(const NearPairInput& in, std::size_t begin, st
     const double r2 = mi.dx * mi.dx + mi.dy * mi.dy;
     const double dij = in.pairCode != nullptr ? in.codeDiameter[in.pairCode[p]] : in.pairDiameter[p];
     const double rc = cut * dij;
-    out.pair[count] = static_cast<std::int32_t>(p);
-    out.dx[count] = mi.dx;
-    out.dy[count] = mi.dy;
-    out.dvx[count] = rec[4 * i + 2] - rec[4 * j + 2] - mi.imageY * jump;
-    out.dvy[count] = rec[4 * i + 3] - rec[4 * j + 3];
-    out.d[count] = dij;
-    count += r2 < rc * rc ? 1 : 0;
-  }
-  return count;
-}
-
-// The generic kernel's arithmetic (pair_forces.hpp, pairKernel), term by term, for pairs inside
-// the cutoff.
-template <class Potential>
-double nearPairForcesScalar(const Potential& pot, double b, std::size_t count,
-                            const NearPairs& near, double* __restrict force) {
-  double minX = 1.0;
-  for (std::size_t c = 0; c < count; ++c) {
-    const double dx = near.dx[c], dy = near.dy[c], dij = near.d[c];
-    const double r2 = dx * dx + dy * dy;
     const double r = std::sqrt(r2);
     const double invRD = 1.0 / (r * dij);
     const double invR = invRD * dij;
     const double invD = invRD * r;
     const double x = r * invD;
-    const double damping = x < 1.0 ? b * (near.dvx[c] * dx + near.dvy[c] * dy) * invR : 0.0;
-    const double fOverR = (pot.force(x, invD) - damping) * invR;
     minX = std::min(minX, x);
-    force[2 * c] = fOverR * dx;
-    force[2 * c + 1] = fOverR * dy;
+    if (!(r2 < rc * rc)) continue;
+    const double dvx = rec[4 * i + 2] - rec[4 * j + 2] - mi.imageY * jump;
+    const double dvy = rec[4 * i + 3] - rec[4 * j + 3];
+    const double damping = x < 1.0 ? b * (dvx * mi.dx + dvy * mi.dy) * invR : 0.0;
+    const double fOverR = (pot.force(x, invD) - damping) * invR;
+    nearPair[count] = static_cast<std::int32_t>(p);
+    force[2 * count] = fOverR * mi.dx;
+    force[2 * count + 1] = fOverR * mi.dy;
+    ++count;
   }
-  return minX;
+  minXOut = minX;
+  return count;
 }
 
-double repulsiveForcesScalar(double damping, std::size_t count, const NearPairs& near,
-                             double* force) {
-  return nearPairForcesScalar(HarmonicRepulsion{}, damping, count, near, force);
+std::size_t repulsivePairsScalar(double damping, const NearPairInput& in, std::size_t begin,
+                                 std::size_t end, const NearPairs& scratch, double* force,
+                                 double& minX) {
+  return nearPairForcesScalar(HarmonicRepulsion{}, damping, in, begin, end, scratch, force, minX);
 }
-double attractiveForcesScalar(double u, double damping, std::size_t count, const NearPairs& near,
-                              double* force) {
-  return nearPairForcesScalar(SoftAttraction{u}, damping, count, near, force);
+std::size_t attractivePairsScalar(double u, double damping, const NearPairInput& in,
+                                  std::size_t begin, std::size_t end, const NearPairs& scratch,
+                                  double* force, double& minX) {
+  return nearPairForcesScalar(SoftAttraction{u}, damping, in, begin, end, scratch, force, minX);
 }
 
 DriftRecordsResult driftRecordsScalarPath(bool pendingKick, double* records, const double* force,
@@ -95,8 +88,7 @@ std::size_t keepListCandidatesScalar(const ListSearch& s, const ListCandidates& 
 }  // namespace
 
 const SimdKernels& scalarKernels() {
-  static const SimdKernels kernels{SimdPath::kScalar,      selectNearPairsScalar,
-                                   repulsiveForcesScalar,  attractiveForcesScalar,
+  static const SimdKernels kernels{SimdPath::kScalar, repulsivePairsScalar, attractivePairsScalar,
                                    driftRecordsScalarPath, keepListCandidatesScalar};
   return kernels;
 }
