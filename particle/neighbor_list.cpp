@@ -181,13 +181,6 @@ void NeighborList::build(ParticleState& s, const LeesEdwardsBox& box, bool reord
   ++builds_;
 }
 
-namespace {
-// A contiguous range of candidates [begin, end) of the cell order.
-struct CandidateRange {
-  int begin, end;
-};
-}  // namespace
-
 void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box) {
   const std::size_t n = s.size();
   counts_.resize(n);
@@ -214,7 +207,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
         const int reach = (cellsX_ == 1) ? 0 : 1;
         // Candidates of a cell row [cx - reach, cx + reach] are contiguous in the cell order
         // unless the columns wrap around x.
-        std::array<CandidateRange, 6> ranges{};
+        std::array<ListRange, 6> ranges{};
         std::size_t rangeCount = 0, candidates = 0;
         auto add = [&](int from, int to) {
           ranges[rangeCount++] = {from, to};
@@ -244,10 +237,7 @@ void NeighborList::buildPairs(const ParticleState& s, const LeesEdwardsBox& box)
           const ListSearch search{xi, yi, di, static_cast<std::int32_t>(i), cutoffFactor_, skin_,
                                   box};
           const ListCandidates candidate{candIndex, candX, candY, candD};
-          for (std::size_t r = 0; r < rangeCount; ++r) {
-            found += kernels.keepListCandidates(search, candidate, ranges[r].begin, ranges[r].end,
-                                                out + found);
-          }
+          found = kernels.keepListCandidates(search, candidate, ranges.data(), rangeCount, out);
           if (found >= stride_) full = true;  // retried with a larger stride
           const auto count = static_cast<std::int32_t>(std::min(found, stride_ - 1));
           counts_[i] = count;

@@ -90,16 +90,17 @@ struct PairChunk {
   std::vector<double> wxx, wxy, wyx, wyy, energy, repulsive, attractive;
   // packed kernel: the chunk's pairs inside the cutoff (list index, separation, relative
   // velocity, d_ij), with 8 spare slots for whole-vector stores
-  std::vector<std::int32_t> nearPair;
+  std::vector<std::int32_t> nearFirst, nearSecond, nearPair;
   std::vector<double> nearDx, nearDy, nearDvx, nearDvy, nearD;
   void reserveNear(std::size_t pairs) {
     if (force.size() < 2 * (pairs + 8)) force.resize(2 * (pairs + 8));
     if (nearPair.size() >= pairs + 8) return;
-    nearPair.resize(pairs + 8);
+    for (auto* a : {&nearFirst, &nearSecond, &nearPair}) a->resize(pairs + 8);
     for (auto* a : {&nearDx, &nearDy, &nearDvx, &nearDvy, &nearD}) a->resize(pairs + 8);
   }
   NearPairs near() {
-    return {nearPair.data(), nearDx.data(), nearDy.data(), nearDvx.data(), nearDvy.data(),
+    return {nearFirst.data(), nearSecond.data(), nearPair.data(), nearDx.data(),
+            nearDy.data(),    nearDvx.data(),    nearDvy.data(),   
             nearD.data()};
   }
   PairTerms terms(std::size_t q) const {
@@ -404,8 +405,8 @@ class PairForcePass {
         }
         std::fill(force + 2 * i0, force + 2 * i1, 0.0);
         const double* __restrict nearForce = chunkForce;
-        const std::int32_t* __restrict nearPair = out.nearPair.data();
-        const std::int32_t* __restrict first = list.pairFirst();
+        const std::int32_t* __restrict nearFirst = out.nearFirst.data();
+        const std::int32_t* __restrict nearSecond = out.nearSecond.data();
         // The pairs of a particle as first are consecutive here and nothing else adds to it
         // meanwhile, so its sum runs in a register (0 + f1 + f2 ..., the order of the walk) and
         // is stored after every pair: no read-modify-write of memory chains pair to pair.
@@ -413,9 +414,8 @@ class PairForcePass {
         Vec2 own = {0.0, 0.0};
         for (std::size_t c = 0; c < near; ++c) {
           const Vec2 f = load2(nearForce + 2 * c);
-          const auto p = static_cast<std::size_t>(nearPair[c]);
-          const auto i = static_cast<std::size_t>(first[p]);
-          const auto j = static_cast<std::size_t>(second[p]);
+          const auto i = static_cast<std::size_t>(nearFirst[c]);
+          const auto j = static_cast<std::size_t>(nearSecond[c]);
           const Vec2 zero = {0.0, 0.0};
           own = (i == current ? own : zero) + f;
           current = i;
@@ -423,7 +423,7 @@ class PairForcePass {
           if (j < end) {
             store2(force + 2 * j, load2(force + 2 * j) - f);
           } else {
-            halo.push_back({second[p], f[0], f[1]});
+            halo.push_back({nearSecond[c], f[0], f[1]});
           }
         }
       } else {

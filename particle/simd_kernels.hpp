@@ -28,12 +28,13 @@ struct NearPairInput {
   double cutoffFactor;  // pair cutoff in units of d_ij
   double jump;          // velocity of the image one period up
 };
-// Scratch of the packed pair kernel for a chunk: the list indices of its near pairs (inside the
-// cutoff) and, for kernels that select first and compute after, their separations, relative
-// velocities and d_ij. Each array has room for the chunk's listed pairs plus 8 spare slots
+// Output and scratch of the packed pair kernel for a chunk: the particles of its near pairs
+// (inside the cutoff) and, for kernels that select first and compute after, their list indices,
+// separations, relative velocities and d_ij. Each array has room for the chunk's listed pairs plus 8 spare slots
 // (whole-vector stores and padded tails).
 struct NearPairs {
-  std::int32_t* pair;
+  std::int32_t *first, *second;  // the near pairs' particles, as listed
+  std::int32_t* pair;            // list indices, for kernels that select before they compute
   double *dx, *dy, *dvx, *dvy, *d;
 };
 // One thread's part of a drift: the escape flag, the largest squared peculiar velocity and the
@@ -51,10 +52,14 @@ struct DriftRecordsResult {
   int escaped;
   double maxPeculiar2;
 };
-// A particle's candidate partners of the list build, in one of its cell's neighbour ranges.
+// A particle's candidate partners of the list build: arrays in cell order, and the contiguous
+// ranges [begin, end) of them that its cell's neighbour rows cover.
 struct ListCandidates {
   const std::int32_t* index;
   const double *x, *y, *d;
+};
+struct ListRange {
+  int begin, end;
 };
 struct ListSearch {
   double xi, yi, di;
@@ -66,8 +71,9 @@ struct ListSearch {
 struct SimdKernels {
   SimdPath path;
   // The packed pair kernel: the pairs [begin, end) of the half list, walked backwards; those
-  // inside the cutoff leave their list index in scratch.pair and their force on the first
-  // particle in force ((fx, fy) of near pair c at 2 c, 2 c + 1), in decreasing list order.
+  // inside the cutoff leave their particles in scratch.first and scratch.second and their force
+  // on the first particle in force ((fx, fy) of near pair c at 2 c, 2 c + 1), in decreasing list
+  // order.
   // Returns their count; minX becomes the smaller of itself and the pairs' smallest r / d_ij.
   // scratch and force have room for end - begin + 8 pairs. Harmonic repulsion (u = 0) or
   // eq. (1), u > 0.
@@ -82,10 +88,12 @@ struct SimdKernels {
   DriftRecordsResult (*driftRecords)(bool pendingKick, double* records, const double* force,
                                      const DriftParams& p, std::size_t begin, std::size_t end,
                                      DriftEvent* events);
-  // The list build's test of candidates [begin, end): the indices of those of higher index than
-  // the particle within r_list go to out (room for end - begin + 8); returns their count.
-  std::size_t (*keepListCandidates)(const ListSearch& s, const ListCandidates& c, int begin,
-                                    int end, std::int32_t* out);
+  // The list build's test of a particle's candidates in `ranges`: the indices of those of higher
+  // index within r_list go to out (room for the candidates + 8), range by range; returns their
+  // count.
+  std::size_t (*keepListCandidates)(const ListSearch& s, const ListCandidates& c,
+                                    const ListRange* ranges, std::size_t rangeCount,
+                                    std::int32_t* out);
 };
 
 const SimdKernels& scalarKernels();

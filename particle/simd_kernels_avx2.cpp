@@ -100,14 +100,14 @@ std::size_t selectNearPairsAvx2(const NearPairInput& in, std::size_t begin, std:
   const std::uint8_t* codes = in.pairCode;
   const __m256 codeDiameter =
       codes != nullptr ? _mm256_castpd_ps(_mm256_loadu_pd(in.codeDiameter)) : _mm256_setzero_ps();
-  const __m128i lane = _mm_set_epi32(3, 2, 1, 0);  // pair p + l in lane l
   // (local copies: the stores through them cannot alias the struct, so they are not reloaded)
   double* __restrict nearDx = out.dx;
   double* __restrict nearDy = out.dy;
   double* __restrict nearDvx = out.dvx;
   double* __restrict nearDvy = out.dvy;
   double* __restrict nearD = out.d;
-  std::int32_t* __restrict nearPair = out.pair;
+  std::int32_t* __restrict nearFirst = out.first;
+  std::int32_t* __restrict nearSecond = out.second;
   const double* records = in.records;
   const std::int32_t* first = in.first;
   const std::int32_t* second = in.second;
@@ -165,12 +165,16 @@ std::size_t selectNearPairsAvx2(const NearPairInput& in, std::size_t begin, std:
     _mm256_storeu_pd(nearDvx + count, compress(dvx, perm));
     _mm256_storeu_pd(nearDvy + count, compress(dvy, perm));
     _mm256_storeu_pd(nearD + count, compress(dij, perm));
-    const __m128i pairIndex = _mm_add_epi32(_mm_set1_epi32(static_cast<std::int32_t>(p)), lane);
     const __m256i intPerm =
         _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.intsReversed[inside]));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(nearPair + count),
-                     _mm256_castsi256_si128(
-                         _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(pairIndex), intPerm)));
+    auto packIndices = [&](const std::int32_t* from, std::int32_t* to) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(from));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(to + count),
+                       _mm256_castsi256_si128(
+                           _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), intPerm)));
+    };
+    packIndices(ii, nearFirst);
+    packIndices(jj, nearSecond);
     count += static_cast<std::size_t>(__builtin_popcount(inside));
     if (p == begin) break;
   }
@@ -359,8 +363,9 @@ DriftRecordsResult driftRecordsAvx2Path(bool pendingKick, double* records, const
                      : driftRecordsAvx2<false>(records, force, p, begin, end, events);
 }
 
-std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c, int begin,
-                                   int end, std::int32_t* __restrict out) {
+std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c,
+                                   const ListRange* ranges, std::size_t rangeCount,
+                                   std::int32_t* __restrict out) {
   const MinimumImage4 image(s.box);
   const __m256d xi = _mm256_set1_pd(s.xi), yi = _mm256_set1_pd(s.yi), di = _mm256_set1_pd(s.di);
   const __m256d cut = _mm256_set1_pd(s.cutoffFactor), skin = _mm256_set1_pd(s.skin);
@@ -368,27 +373,31 @@ std::size_t keepListCandidatesAvx2(const ListSearch& s, const ListCandidates& c,
   const __m128i self = _mm_set1_epi32(s.self);
   const __m128i laneIndex = _mm_set_epi32(3, 2, 1, 0);
   std::size_t found = 0;
-  for (int k = begin; k < end; k += 4) {
-    // the last vector may be partial: masked loads (no read past the arrays) and a masked keep
-    const __m128i active32 = _mm_cmplt_epi32(laneIndex, _mm_set1_epi32(end - k));
-    const __m256i active64 = _mm256_cvtepi32_epi64(active32);
-    const __m128i j = _mm_maskload_epi32(c.index + k, active32);
-    __m256d dx = _mm256_sub_pd(xi, _mm256_maskload_pd(c.x + k, active64));
-    __m256d dy = _mm256_sub_pd(yi, _mm256_maskload_pd(c.y + k, active64));
-    image.apply(dx, dy);
-    const __m256d dij =
-        _mm256_mul_pd(halfOne, _mm256_add_pd(di, _mm256_maskload_pd(c.d + k, active64)));
-    const __m256d rl = _mm256_add_pd(_mm256_mul_pd(dij, cut), skin);
-    const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-    const int near = _mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rl, rl), _CMP_LT_OQ));
-    const int higher =
-        _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(_mm_cmpgt_epi32(j, self), active32)));
-    const int keep = near & higher;
-    const __m256i perm = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.ints[keep]));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + found),
-                     _mm256_castsi256_si128(
-                         _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(j), perm)));
-    found += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
+  for (std::size_t r = 0; r < rangeCount; ++r) {
+    const int end = ranges[r].end;
+    for (int k = ranges[r].begin; k < end; k += 4) {
+      // the last vector may be partial: masked loads (no read past the arrays), masked keep
+      const __m128i active32 = _mm_cmplt_epi32(laneIndex, _mm_set1_epi32(end - k));
+      const __m256i active64 = _mm256_cvtepi32_epi64(active32);
+      const __m128i j = _mm_maskload_epi32(c.index + k, active32);
+      __m256d dx = _mm256_sub_pd(xi, _mm256_maskload_pd(c.x + k, active64));
+      __m256d dy = _mm256_sub_pd(yi, _mm256_maskload_pd(c.y + k, active64));
+      image.apply(dx, dy);
+      const __m256d dij =
+          _mm256_mul_pd(halfOne, _mm256_add_pd(di, _mm256_maskload_pd(c.d + k, active64)));
+      const __m256d rl = _mm256_add_pd(_mm256_mul_pd(dij, cut), skin);
+      const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+      const int near = _mm256_movemask_pd(_mm256_cmp_pd(r2, _mm256_mul_pd(rl, rl), _CMP_LT_OQ));
+      const int higher =
+          _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(_mm_cmpgt_epi32(j, self), active32)));
+      const int keep = near & higher;
+      const __m256i perm =
+          _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.ints[keep]));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + found),
+                       _mm256_castsi256_si128(
+                           _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(j), perm)));
+      found += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
+    }
   }
   return found;
 }

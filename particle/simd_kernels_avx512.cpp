@@ -221,6 +221,10 @@ std::size_t pairForcesAvx512(const Potential& pot, double damping, const NearPai
                              double* force, double& minX) {
   const std::size_t near = selectNearPairsAvx512(in, begin, end, scratch);
   minX = std::min(minX, nearPairForcesAvx512(pot, damping, near, scratch, force));
+  for (std::size_t c = 0; c < near; ++c) {  // list indices to particles
+    scratch.first[c] = in.first[scratch.pair[c]];
+    scratch.second[c] = in.second[scratch.pair[c]];
+  }
   return near;
 }
 std::size_t repulsivePairsAvx512(double damping, const NearPairInput& in, std::size_t begin,
@@ -336,8 +340,9 @@ DriftRecordsResult driftRecordsAvx512Path(bool pendingKick, double* records, con
                      : driftRecordsAvx512<false>(records, force, p, begin, end, events);
 }
 
-std::size_t keepListCandidatesAvx512(const ListSearch& s, const ListCandidates& c, int begin,
-                                     int end, std::int32_t* __restrict out) {
+std::size_t keepListCandidatesAvx512(const ListSearch& s, const ListCandidates& c,
+                                     const ListRange* ranges, std::size_t rangeCount,
+                                     std::int32_t* __restrict out) {
   const MinimumImageSimd image(s.box);
   const __m512d vxi = _mm512_set1_pd(s.xi), vyi = _mm512_set1_pd(s.yi);
   const __m512d vdi = _mm512_set1_pd(s.di);
@@ -345,22 +350,25 @@ std::size_t keepListCandidatesAvx512(const ListSearch& s, const ListCandidates& 
   const __m512d halfOne = _mm512_set1_pd(0.5);
   const __m256i self = _mm256_set1_epi32(s.self);
   std::size_t found = 0;
-  for (int k = begin; k < end; k += 8) {
-    const auto lanes = static_cast<unsigned>(std::min(8, end - k));
-    const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
-    const __m256i j = _mm256_maskz_loadu_epi32(active, c.index + k);
-    __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, c.x + k));
-    __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, c.y + k));
-    image.apply(dx, dy);
-    const __m512d dj = _mm512_maskz_loadu_pd(active, c.d + k);
-    const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
-    const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
-    const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-    const __mmask8 near = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rl, rl), _CMP_LT_OQ);
-    const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
-                        _mm256_maskz_compress_epi32(keep, j));
-    found += static_cast<std::size_t>(__builtin_popcount(keep));
+  for (std::size_t r = 0; r < rangeCount; ++r) {
+    const int end = ranges[r].end;
+    for (int k = ranges[r].begin; k < end; k += 8) {
+      const auto lanes = static_cast<unsigned>(std::min(8, end - k));
+      const auto active = static_cast<__mmask8>((1u << lanes) - 1u);
+      const __m256i j = _mm256_maskz_loadu_epi32(active, c.index + k);
+      __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(active, c.x + k));
+      __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(active, c.y + k));
+      image.apply(dx, dy);
+      const __m512d dj = _mm512_maskz_loadu_pd(active, c.d + k);
+      const __m512d dij = _mm512_mul_pd(halfOne, _mm512_add_pd(vdi, dj));
+      const __m512d rl = _mm512_add_pd(_mm512_mul_pd(dij, vcut), vskin);
+      const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      const __mmask8 near = _mm512_cmp_pd_mask(r2, _mm512_mul_pd(rl, rl), _CMP_LT_OQ);
+      const __mmask8 keep = near & _mm256_mask_cmpgt_epi32_mask(active, j, self);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + found),
+                          _mm256_maskz_compress_epi32(keep, j));
+      found += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
   }
   return found;
 }

@@ -21,7 +21,8 @@ std::size_t nearPairForcesScalar(const Potential& pot, double b, const NearPairI
                                  double* __restrict force, double& minXOut) {
   const LeesEdwardsBox box = in.box;
   const double* __restrict rec = in.records;
-  std::int32_t* __restrict nearPair = scratch.pair;
+  std::int32_t* __restrict nearFirst = scratch.first;
+  std::int32_t* __restrict nearSecond = scratch.second;
   const double cut = in.cutoffFactor, jump = in.jump;
   double minX = minXOut;
   std::size_t count = 0;
@@ -43,7 +44,8 @@ std::size_t nearPairForcesScalar(const Potential& pot, double b, const NearPairI
     const double dvy = rec[4 * i + 3] - rec[4 * j + 3];
     const double damping = x < 1.0 ? b * (dvx * mi.dx + dvy * mi.dy) * invR : 0.0;
     const double fOverR = (pot.force(x, invD) - damping) * invR;
-    nearPair[count] = static_cast<std::int32_t>(p);
+    nearFirst[count] = in.first[p];
+    nearSecond[count] = in.second[p];
     force[2 * count] = fOverR * mi.dx;
     force[2 * count + 1] = fOverR * mi.dy;
     ++count;
@@ -70,17 +72,20 @@ DriftRecordsResult driftRecordsScalarPath(bool pendingKick, double* records, con
                      : driftRecordsScalar<false>(records, force, p, begin, end, events);
 }
 
-std::size_t keepListCandidatesScalar(const ListSearch& s, const ListCandidates& c, int begin,
-                                     int end, std::int32_t* __restrict out) {
+std::size_t keepListCandidatesScalar(const ListSearch& s, const ListCandidates& c,
+                                     const ListRange* ranges, std::size_t rangeCount,
+                                     std::int32_t* __restrict out) {
   const LeesEdwardsBox box = s.box;
   std::size_t found = 0;
-  for (int k = begin; k < end; ++k) {
-    const std::int32_t j = c.index[k];
-    const auto mi = box.minimumImage(s.xi - c.x[k], s.yi - c.y[k]);
-    const double rl = 0.5 * (s.di + c.d[k]) * s.cutoffFactor + s.skin;
-    const bool keep = (j > s.self) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
-    out[found] = j;
-    found += keep ? 1 : 0;
+  for (std::size_t r = 0; r < rangeCount; ++r) {
+    for (int k = ranges[r].begin; k < ranges[r].end; ++k) {
+      const std::int32_t j = c.index[k];
+      const auto mi = box.minimumImage(s.xi - c.x[k], s.yi - c.y[k]);
+      const double rl = 0.5 * (s.di + c.d[k]) * s.cutoffFactor + s.skin;
+      const bool keep = (j > s.self) & (mi.dx * mi.dx + mi.dy * mi.dy < rl * rl);
+      out[found] = j;
+      found += keep ? 1 : 0;
+    }
   }
   return found;
 }
