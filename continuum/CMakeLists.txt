@@ -9,10 +9,15 @@ add_library(rheoband_continuum
   spectral.cpp
   fast_nvector.cpp
   periodic_band.cpp
+  surface.cpp
+  two_field.cpp
+  two_field_steady.cpp
+  two_field_transient.cpp
 )
 target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rheoband_continuum
   PRIVATE SUNDIALS::kinsol SUNDIALS::ida SUNDIALS::cvode SUNDIALS::nvecserial
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
-          SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr PkgConfig::FFTW3
+          SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          PkgConfig::FFTW3 Eigen3::Eigen
           rheoband_warnings)

@@ -2,6 +2,7 @@ add_rheoband_test(continuum_flow_curve_test SOURCES flow_curve_test.cpp LIBS rhe
 add_rheoband_test(continuum_steady_test SOURCES steady_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_transient_test SOURCES transient_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_hard_cases_test SOURCES hard_cases_test.cpp LIBS rheoband_continuum)
+add_rheoband_test(continuum_two_field_test SOURCES two_field_test.cpp LIBS rheoband_continuum)
 add_rheoband_test(continuum_spectral_test SOURCES spectral_test.cpp
                   LIBS rheoband_continuum SUNDIALS::nvecserial)
 
