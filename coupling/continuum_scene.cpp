@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "continuum/two_field.hpp"
 #include "coupling/fit.hpp"
 
 namespace rheoband::coupling {
@@ -117,6 +118,68 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
   return curve;
 }
 
+namespace {
+
+std::vector<double> numberList(const Json& j, const std::string& file, const std::string& key) {
+  if (!j.is_array()) {
+    throw std::invalid_argument(fmt::format("surface file '{}': {} must be a list of numbers", file, key));
+  }
+  std::vector<double> v;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number()) {
+      throw std::invalid_argument(fmt::format("surface file '{}': {}[{}] = {} is not a number", file,
+                                              key, i, j[i].dump()));
+    }
+    v.push_back(j[i].get<double>());
+  }
+  return v;
+}
+
+std::vector<std::vector<double>> numberTable(const Json& j, const std::string& file,
+                                             const std::string& key) {
+  if (!j.is_array()) {
+    throw std::invalid_argument(
+        fmt::format("surface file '{}': {} must be a list of rows (one per phi)", file, key));
+  }
+  std::vector<std::vector<double>> t;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    t.push_back(numberList(j[i], file, fmt::format("{}[{}]", key, i)));
+  }
+  return t;
+}
+
+}  // namespace
+
+continuum::SurfaceGrid loadSurfaceFile(const std::string& path) {
+  const Json j = readJsonFile(path);
+  if (!j.is_object()) {
+    throw std::invalid_argument(fmt::format("surface file '{}' is not a JSON object", path));
+  }
+  for (const char* key : {"phi", "rate", "stress_xy", "pressure"}) {
+    if (!j.contains(key)) {
+      throw std::invalid_argument(fmt::format("surface file '{}' has no '{}'", path, key));
+    }
+  }
+  continuum::SurfaceGrid g;
+  g.phi = numberList(j["phi"], path, "phi");
+  g.rate = numberList(j["rate"], path, "rate");
+  g.stressXy = numberTable(j["stress_xy"], path, "stress_xy");
+  g.pressure = numberTable(j["pressure"], path, "pressure");
+  if (j.contains("stress_xy_sem")) g.stressXySem = numberTable(j["stress_xy_sem"], path, "stress_xy_sem");
+  if (j.contains("pressure_sem")) g.pressureSem = numberTable(j["pressure_sem"], path, "pressure_sem");
+  continuum::validateSurfaceGrid(g, fmt::format("surface file '{}'", path));
+  return g;
+}
+
+std::string continuumModelName(ContinuumModel model) {
+  switch (model) {
+    case ContinuumModel::kOneField: return "one_field";
+    case ContinuumModel::kTwoField: return "two_field";
+    case ContinuumModel::kAuto: break;
+  }
+  return "auto";
+}
+
 const std::vector<std::string>& continuumSceneKeys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k = {
@@ -125,6 +188,8 @@ const std::vector<std::string>& continuumSceneKeys() {
         "continuum.cells",         "continuum.cells_per_width", "continuum.band_pairs",
         "continuum.tolerance",     "continuum.clustering", "continuum.cluster_width",
         "continuum.flow_curve.model", "continuum.flow_curve.file",
+        "continuum.phi",           "continuum.kappa_phi",  "continuum.model",
+        "continuum.bootstrap_samples", "continuum.bootstrap_seed",
     };
     std::set<std::string> params;
     for (const auto& [model, list] : continuum::flowCurveModels()) {
@@ -167,26 +232,84 @@ ContinuumScene readContinuumScene(const Scene& scene) {
 
   const bool hasFile = scene.has("continuum.flow_curve.file");
   const bool hasModel = scene.has("continuum.flow_curve.model");
-  if (hasFile == hasModel) {
-    throw std::invalid_argument(
-        "scene table continuum.flow_curve needs exactly one of model (an analytic curve: " 
-        "cubic, bump, herschel_bulkley, bagnold, composite) or file (a fit's flow_curve.json)");
+  const bool surfaceModel =
+      hasModel && scene.string("continuum.flow_curve.model", "") == "surface";
+  // A relative path is relative to the scene file.
+  auto scenePath = [&](const std::string& file) {
+    std::filesystem::path path(file);
+    if (path.is_relative() && scene.origin() != "scene" &&
+        std::filesystem::exists(std::filesystem::path(scene.origin()).parent_path() / path)) {
+      path = std::filesystem::path(scene.origin()).parent_path() / path;
+    }
+    return path.string();
+  };
+  const std::string modelKey = scene.string("continuum.model", "auto", {"auto", "one_field", "two_field"});
+  cs.model = modelKey == "one_field"   ? ContinuumModel::kOneField
+             : modelKey == "two_field" ? ContinuumModel::kTwoField
+                                       : ContinuumModel::kAuto;
+  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
+  cs.bootstrapSamples =
+      static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
+  cs.bootstrapSeed =
+      static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+  if (surfaceModel) {
+    if (!hasFile) {
+      throw std::invalid_argument(
+          "scene table continuum.flow_curve: model = \"surface\" needs file = PATH (a surface.json)");
+    }
+    const auto* table = scene.table().at_path("continuum.flow_curve").as_table();
+    if (table != nullptr && table->size() > 2) {
+      throw std::invalid_argument("scene table continuum.flow_curve: model = \"surface\" takes only "
+                                  "file; the data come from the file");
+    }
+    const std::string path = scenePath(scene.string("continuum.flow_curve.file", ""));
+    cs.surface = std::make_shared<const continuum::FlowSurface>(loadSurfaceFile(path));
+    cs.curveSource = path;
+    if (!scene.has("continuum.phi")) {
+      throw std::invalid_argument("scene key continuum.phi (the mean volume fraction) is required "
+                                  "with continuum.flow_curve.model = \"surface\"");
+    }
+    const auto [phiLo, phiHi] = cs.surface->phiRange();
+    cs.phiMean = scene.real("continuum.phi", closed(phiLo, phiHi));
+    p.curve = std::make_shared<continuum::ConstantVolumeCurve>(cs.surface, cs.phiMean);
+    if (cs.model != ContinuumModel::kOneField && p.gradient.form != continuum::KappaForm::kConstant) {
+      throw std::invalid_argument(fmt::format(
+          "scene key continuum.kappa_form = \"{}\" is not allowed with the two-field model: it "
+          "uses constant kappa (set continuum.model = \"one_field\" or kappa_form = \"constant\")",
+          continuum::kappaFormName(p.gradient.form)));
+    }
+  } else {
+    for (const char* key : {"continuum.phi", "continuum.kappa_phi"}) {
+      if (scene.has(key)) {
+        throw std::invalid_argument(fmt::format(
+            "scene key {} needs continuum.flow_curve.model = \"surface\" (a curve without a "
+            "density has no phi)", key));
+      }
+    }
+    if (cs.model == ContinuumModel::kTwoField) {
+      throw std::invalid_argument(
+          "scene key continuum.model = \"two_field\" needs continuum.flow_curve.model = "
+          "\"surface\" (allowed with this curve: auto, one_field)");
+    }
   }
-  if (hasFile) {
+  if (!surfaceModel && hasFile == hasModel) {
+    throw std::invalid_argument(
+        "scene table continuum.flow_curve needs exactly one of model (an analytic curve: "
+        "cubic, bump, herschel_bulkley, bagnold, composite) or file (a fit's flow_curve.json), "
+        "or model = \"surface\" with file (a surface.json)");
+  }
+  if (surfaceModel) {
+    // read above
+  } else if (hasFile) {
     const std::string file = scene.string("continuum.flow_curve.file", "");
     const auto* table = scene.table().at_path("continuum.flow_curve").as_table();
     if (table != nullptr && table->size() > 1) {
       throw std::invalid_argument(
           "scene table continuum.flow_curve has file and parameters: the parameters come from the file");
     }
-    // A relative path is relative to the scene file.
-    std::filesystem::path path(file);
-    if (path.is_relative() && scene.origin() != "scene" &&
-        std::filesystem::exists(std::filesystem::path(scene.origin()).parent_path() / path)) {
-      path = std::filesystem::path(scene.origin()).parent_path() / path;
-    }
-    p.curve = loadFlowCurveFile(path.string());
-    cs.curveSource = path.string();
+    const std::string path = scenePath(file);
+    p.curve = loadFlowCurveFile(path);
+    cs.curveSource = path;
   } else {
     const std::string model = scene.string("continuum.flow_curve.model", "");
     std::map<std::string, double> params;

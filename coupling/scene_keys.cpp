@@ -22,6 +22,8 @@ const std::set<std::string>& knownSceneKeys() {
       "continuum.cells_per_width", "continuum.band_pairs", "continuum.tolerance",
       "continuum.clustering", "continuum.cluster_width",
       "continuum.flow_curve.model", "continuum.flow_curve.file",
+      "continuum.phi", "continuum.kappa_phi", "continuum.model", "continuum.bootstrap_samples",
+      "continuum.bootstrap_seed",
       // flow-curve parameters (continuum/flow_curve.hpp, flowCurveModels())
       "continuum.flow_curve.sigma_star", "continuum.flow_curve.a", "continuum.flow_curve.delta",
       "continuum.flow_curve.g_m", "continuum.flow_curve.eta", "continuum.flow_curve.A",

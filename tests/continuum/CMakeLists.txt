@@ -13,7 +13,7 @@ endif()
 
 # Examples with answer files: `rheoband predict` on each scene of examples/continuum/.
 if(TARGET rheoband)
-  foreach(example cubic bump)
+  foreach(example cubic bump surface)
     add_test(NAME continuum_example_${example}
              COMMAND ${CMAKE_COMMAND} -DRHEOBAND=$<TARGET_FILE:rheoband>
                      -DSCENE=${PROJECT_SOURCE_DIR}/examples/continuum/${example}.toml
@@ -30,12 +30,21 @@ if(TARGET rheoband)
   foreach(case "cubic|continuum.kappa=-1|continuum.kappa" "cubic|continuum.height=0|continuum.height"
           "from_file|continuum.rate=20.0|continuum.rate"
           "cubic|continuum.flow_curve.delta=-1|continuum.flow_curve.delta"
-          "cubic|continuum.kappa_form=\"laplace\"|continuum.kappa_form")
+          "cubic|continuum.kappa_form=\"laplace\"|continuum.kappa_form"
+          "surface|continuum.phi=0.9|continuum.phi" "surface|continuum.kappa_phi=-1|continuum.kappa_phi"
+          "surface|continuum.model=\"three_field\"|continuum.model"
+          "cubic|continuum.model=\"two_field\"|continuum.model"
+          "cubic|continuum.phi=0.6|continuum.phi")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 scene)
     list(GET parts 1 assignment)
     list(GET parts 2 key)
-    string(MAKE_C_IDENTIFIER "${key}" name)
+    # The surface scene's cases carry its name (its keys also have cases on the cubic).
+    if(scene STREQUAL "surface")
+      string(MAKE_C_IDENTIFIER "surface_${key}" name)
+    else()
+      string(MAKE_C_IDENTIFIER "${key}" name)
+    endif()
     add_test(NAME continuum_cli_error_${name}
              COMMAND ${CMAKE_COMMAND} -DRHEOBAND=$<TARGET_FILE:rheoband>
                      -DSCENE=${PROJECT_SOURCE_DIR}/examples/continuum/${scene}.toml
