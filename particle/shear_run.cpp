@@ -79,6 +79,14 @@ StageResult summarizeWindow(const TimeSeries& series, std::size_t first, std::si
                    0.5 * (1.0 + system.sizeRatio));
 }
 
+long long protocolSteps(const std::vector<ShearStage>& stages, double dt) {
+  long long total = 0;
+  for (const auto& st : stages) {
+    total += stepsFor(st.transientStrain, st.rate, dt) + std::max(1LL, stepsFor(st.measureStrain, st.rate, dt));
+  }
+  return total;
+}
+
 const std::vector<std::string>& thermoNames() {
   static const std::vector<std::string> names = {
       "stress_xy", "stress_xy_virial", "stress_xx", "stress_yy", "pressure", "pressure_virial",
@@ -175,6 +183,7 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
     lastCheckpoint = Clock::now();
   };
 
+  if (options.onSteps) options.onSteps(sim.stepCount());
   // Results of stages finished before a resume are recomputed from the stored series.
   for (; stageIndex < options.stages.size(); ++stageIndex) {
     const ShearStage& st = options.stages[stageIndex];
@@ -216,6 +225,7 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
           for (std::size_t k = 0; k < values.size(); ++k) series.values[k].push_back(values[k]);
           if (measuring && options.hook) options.hook(sim, stageIndex);
           progress.update(local, sim.box().strain(), t.stressXY());
+          if (options.onSteps) options.onSteps(sim.stepCount());
         }
         const bool due =
             (options.checkpointEverySteps > 0 && sim.stepCount() % options.checkpointEverySteps == 0) ||
@@ -232,6 +242,7 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
       throw;
     }
     progress.finish();
+    if (options.onSteps) options.onSteps(sim.stepCount());
   }
 
   // Stage summaries from the series: each stage's measurement window.

@@ -35,6 +35,9 @@ struct ShearRunOptions {
   std::string scene;  // resolved scene text, stored in outputs and checked on resume
   bool progress = true;
   SampleHook hook;
+  // Called once before the first step and at every sample step with the steps done since the
+  // start of the protocol (a resumed run starts where it stopped); see protocolSteps.
+  std::function<void(long long steps)> onSteps;
   // Start from this state (velocities kept) instead of the relaxed random start.
   const ParticleState* initialState = nullptr;
   // Test hook: stop (as if killed) after this many steps of this process; 0 = never.
@@ -66,6 +69,10 @@ struct ShearRunResult {
 // sampled so far and rethrows.
 ShearRunResult runShear(const SystemParams& system, const IntegratorParams& integrator,
                         const ShearRunOptions& options);
+
+// Steps of a protocol: per stage, its transient and measurement strains over rate x dt (at least
+// one measurement step).
+long long protocolSteps(const std::vector<ShearStage>& stages, double dt);
 
 // Means and block errors of samples [first, first + count) of the series of a stage at `rate`.
 StageResult summarizeWindow(const TimeSeries& series, std::size_t first, std::size_t count,
