@@ -6,6 +6,9 @@ add_library(rheoband_coupling
   shear_summary.cpp
   steady_state.cpp
   flowcurve.cpp
+  ensemble.cpp
+  surface_data.cpp
+  surface_sweep.cpp
   hdf5_output.cpp
   summary.cpp
 )
@@ -21,7 +24,7 @@ target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_contin
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen fmt::fmt
   PRIVATE rheoband_warnings HDF5::HDF5 OpenMP::OpenMP_CXX)
 
-add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp)
+add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp cli/cmd_surface.cpp)
 # The validation suite against the paper (coupling/validate.cpp) and `rheoband validate`.
 target_sources(rheoband_coupling PRIVATE validate.cpp)
 target_sources(rheoband PRIVATE cli/cmd_validate.cpp)

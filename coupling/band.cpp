@@ -16,7 +16,9 @@
 #include "coupling/hdf5_output.hpp"
 #include "coupling/shear_summary.hpp"
 #include "particle/observables/band_analysis.hpp"
+#include "particle/observables/band_density.hpp"
 #include "particle/observables/flow_profiles.hpp"
+#include "particle/progress.hpp"
 #include "particle/threads.hpp"
 
 namespace rheoband::coupling {
@@ -129,6 +131,19 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
       "band.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())), closed(1, 256)));
   const int threadsPerRun = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) /
                                             std::min<int>(workers, static_cast<int>(runs)));
+  // one progress line for all runs: every tenth of their steps or 30 s, with an ETA
+  std::vector<long long> totals;
+  for (std::size_t r = 0; r < runs; ++r) {
+    std::vector<particle::ShearStage> stages;
+    if (bs.ramp) {
+      for (double rate : bs.rates) stages.push_back({rate, 0.0, ps.measureStrain});
+    } else {
+      stages = shearOptions(ps, bs.rates[r % runsPerSeed]).stages;
+    }
+    totals.push_back(particle::protocolSteps(stages, ps.integrator.dt));
+  }
+  particle::EnsembleProgress progress(fmt::format("band: {} runs of N = {}", runs, ps.system.n), totals,
+                                      ps.progress);
   auto work = [&]() {
     omp_set_num_threads(threadsPerRun);
     // the threads the engine really uses (fewer than threadsPerRun for small N: particle/threads.hpp)
@@ -145,7 +160,8 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           o.stages.clear();
           for (double rate : bs.rates) o.stages.push_back({rate, 0.0, ps.measureStrain});
         }
-        o.progress = ps.progress && runs == 1;
+        o.progress = false;  // the ensemble's progress lines instead
+        o.onSteps = [&progress, r](long long steps) { progress.update(r, steps); };
         o.scene = sceneText + fmt::format("\n# band run {}\n", r);
         o.h5mdPath = dir + "/shear.h5";
         o.checkpointPath = dir + "/checkpoint.bin";
@@ -197,6 +213,14 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
                                      {"windows", tf.windows},
                                      {"resamples", tf.resamples},
                                      {"window_series", windowSeries}};
+          // plateau densities of the two bands over the same centred windows, and their trend
+          const auto centredArea =
+              centredWindowProfiles(profiles[k], bands[k], length, &particle::ProfileWindow::areaFraction);
+          particle::BandDensities densities;
+          for (std::size_t w = 0; w < centredWindows.size(); ++w) {
+            densities.addWindow(profiles[k].windows[w].strainEnd, centredWindows[w], centredArea[w]);
+          }
+          point["band_density"] = bandDensityJson(densities.result());
           point["profile"] = {{"y", bands[k].centredY},
                               {"local_rate", bands[k].centredRate},
                               {"local_rate_sem", bands[k].centredRateSem}};

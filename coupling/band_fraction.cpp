@@ -117,7 +117,8 @@ ThresholdFraction thresholdFraction(const std::vector<std::vector<double>>& cent
 }
 
 std::vector<std::vector<double>> centredWindowProfiles(const particle::FlowProfilesResult& profiles,
-                                                       const particle::BandResult& bands, double length) {
+                                                       const particle::BandResult& bands, double length,
+                                                       std::vector<double> particle::ProfileWindow::*field) {
   if (bands.fits.size() != profiles.windows.size()) {
     throw std::invalid_argument("centred windows: band fits and profile windows differ in number");
   }
@@ -132,7 +133,7 @@ std::vector<std::vector<double>> centredWindowProfiles(const particle::FlowProfi
     std::vector<double> w(bins, kNan);
     for (std::size_t b = 0; b < bins; ++b) {
       const auto to = static_cast<std::size_t>(((static_cast<long long>(b) + shift) % nb + nb) % nb);
-      w[to] = profiles.windows[p].localRate[b];
+      w[to] = (profiles.windows[p].*field)[b];
     }
     out.push_back(std::move(w));
   }

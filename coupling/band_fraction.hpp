@@ -48,9 +48,11 @@ void thresholdFractionOfProfile(const std::vector<double>& g, double length, con
 ThresholdFraction thresholdFraction(const std::vector<std::vector<double>>& centredWindows, double length,
                                     const ThresholdOptions& options = {});
 
-// The per-window local-rate profiles shifted exactly as the band analysis centralises them (each
+// The per-window local-rate profiles (or another per-bin field of the windows, e.g.
+// &ProfileWindow::areaFraction) shifted exactly as the band analysis centralises them (each
 // window's band centre from its tanh-pair fit onto the middle bin).
-std::vector<std::vector<double>> centredWindowProfiles(const particle::FlowProfilesResult& profiles,
-                                                       const particle::BandResult& bands, double length);
+std::vector<std::vector<double>> centredWindowProfiles(
+    const particle::FlowProfilesResult& profiles, const particle::BandResult& bands, double length,
+    std::vector<double> particle::ProfileWindow::*field = &particle::ProfileWindow::localRate);
 
 }  // namespace rheoband::coupling

@@ -56,60 +56,41 @@ void writeTable(const std::string& path, const std::vector<std::string>& names,
 
 }  // namespace
 
-Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
-  const ParticleScene ps = readParticleScene(scene, true);
-  const std::vector<double> rates = flowCurveRates(scene);
-  const auto seeds = static_cast<std::size_t>(scene.integer("flowcurve.seeds", 1, closed(1, 100)));
-  const int workers = static_cast<int>(scene.integer(
-      "flowcurve.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
-      closed(1, 256)));
-  std::filesystem::create_directories(outDir);
-  const std::string sceneText = scene.toToml();
-  const std::size_t jobs = rates.size() * seeds;
-  std::vector<Json> runs(jobs);
+std::vector<SweepPoint> runSweep(const ParticleScene& ps, const std::vector<SweepRun>& runs,
+                                 int workers, const std::string& sceneText, bool fresh,
+                                 const std::string& command) {
+  const std::size_t jobs = runs.size();
+  std::vector<SweepPoint> points(jobs);
   std::vector<std::string> errors(jobs);
   std::atomic<std::size_t> next{0};
   std::mutex printLock;
   auto worker = [&]() {
     omp_set_num_threads(1);
     for (std::size_t job = next++; job < jobs; job = next++) {
-      const std::size_t k = job / seeds, replica = job % seeds;
+      const SweepRun& spec = runs[job];
       try {
-        const std::string dir = (std::filesystem::path(outDir) /
-                                 (seeds == 1 ? fmt::format("rate_{:02d}", k)
-                                             : fmt::format("rate_{:02d}_seed_{}", k, replica)))
-                                    .string();
-        std::filesystem::create_directories(dir);
+        std::filesystem::create_directories(spec.dir);
         particle::SystemParams system = ps.system;
-        system.seed = ps.system.seed + job;  // independent samples for the fit
-        particle::ShearRunOptions o = shearOptions(ps, rates[k]);
+        system.phi = spec.phi;
+        system.seed = spec.seed;
+        particle::ShearRunOptions o = shearOptions(ps, spec.rate);
         o.progress = false;
-        o.scene = sceneText + fmt::format("\n# flow-curve run {} rate {}\n", job, rates[k]);
-        o.h5mdPath = dir + "/shear.h5";
-        o.checkpointPath = dir + "/checkpoint.bin";
+        o.scene = sceneText + spec.sceneNote;
+        o.h5mdPath = spec.dir + "/shear.h5";
+        o.checkpointPath = spec.dir + "/checkpoint.bin";
         if (fresh) std::filesystem::remove(o.checkpointPath);
         const particle::ShearRunResult run = particle::runShear(system, ps.integrator, o);
         // steady state from the data: never earlier than the scene's transient strain
-        const auto& stress = run.series["stress_xy"];
-        const auto firstUser = static_cast<std::size_t>(run.stages.front().firstSample);
-        const SteadyState steady = detectSteadyState(stress, firstUser);
-        particle::StageResult stage = particle::summarizeWindow(
-            run.series, steady.start, stress.size() - steady.start, ps.blocks, rates[k], system);
-        stage.steps = run.steps;
-        stage.wallSeconds = run.wallSeconds;
-        stage.nsPerParticleStep = run.nsPerParticleStep;
-        Json point = stageJson(stage);
-        point["steady_start_strain"] = run.series.strain[steady.start];
-        point["drift_sigma"] = steady.driftSigma;
-        point["stationary"] = steady.stationary;
-        point["seed"] = system.seed;
-        writeJsonFile(dir, point);
-        runs[job] = point;
+        SweepPoint point{steadyWindow(run, ps.blocks, spec.rate, system), system.seed};
+        writeJsonFile(spec.dir, sweepPointJson(point));
+        const auto& stress = point.window.stage.means.at("stress_xy");
+        const bool stationary = point.window.judgement.stationary;
+        points[job] = std::move(point);
         const std::lock_guard<std::mutex> lock(printLock);
-        std::fprintf(stderr, "flowcurve: rate %.4g seed %llu  stress_xy %.5g +- %.2g  (%s, %.1f s)\n",
-                     rates[k], static_cast<unsigned long long>(system.seed),
-                     stage.means.at("stress_xy").mean, stage.means.at("stress_xy").sem,
-                     steady.stationary ? "stationary" : "NOT stationary", run.wallSeconds);
+        std::fprintf(stderr, "%s: %s seed %llu  stress_xy %.5g +- %.2g  (%s, %.1f s)\n",
+                     command.c_str(), spec.name.c_str(),
+                     static_cast<unsigned long long>(system.seed), stress.mean, stress.sem,
+                     stationary ? "stationary" : "NOT stationary", run.wallSeconds);
       } catch (const std::exception& e) {
         errors[job] = e.what();
       }
@@ -120,35 +101,78 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
   for (auto& t : pool) t.join();
   for (std::size_t job = 0; job < jobs; ++job) {
     if (!errors[job].empty()) {
-      throw std::runtime_error(fmt::format("rate {}: {}", rates[job / seeds], errors[job]));
+      throw std::runtime_error(fmt::format("{}: {}", runs[job].name, errors[job]));
     }
   }
+  return points;
+}
+
+Json sweepPointJson(const SweepPoint& point) {
+  Json j = steadyJson(point.window);
+  j["seed"] = point.seed;
+  return j;
+}
+
+Json combineSeedPoints(const std::vector<Json>& seeds) {
+  Json point = seeds.front();
+  if (seeds.size() == 1) return point;
+  for (auto& [key, value] : point.items()) {
+    if (!value.is_object() || !value.contains("mean")) continue;
+    std::vector<Json> perSeed;
+    for (const Json& s : seeds) perSeed.push_back(s[key]);
+    const Json combined = combineSeeds(perSeed);
+    if (!combined["mean"].is_null()) value = combined;
+  }
+  bool stationary = true;
+  double wall = 0;
+  Json seedList = Json::array();
+  for (const Json& s : seeds) {
+    stationary = stationary && s["stationary"].get<bool>();
+    wall += s["wall_seconds"].get<double>();
+    seedList.push_back(s["seed"]);
+  }
+  point["stationary"] = stationary;
+  point["wall_seconds"] = wall;
+  point["seeds"] = seedList;
+  return point;
+}
+
+int sweepWorkers(const Scene& scene) {
+  return static_cast<int>(scene.integer(
+      "flowcurve.parallel", std::max(1, static_cast<int>(std::thread::hardware_concurrency())),
+      closed(1, 256)));
+}
+
+Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
+  const ParticleScene ps = readParticleScene(scene, true);
+  const std::vector<double> rates = flowCurveRates(scene);
+  const auto seeds = static_cast<std::size_t>(scene.integer("flowcurve.seeds", 1, closed(1, 100)));
+  const int workers = sweepWorkers(scene);
+  std::filesystem::create_directories(outDir);
+  const std::string sceneText = scene.toToml();
+  std::vector<SweepRun> runs;
+  for (std::size_t job = 0; job < rates.size() * seeds; ++job) {
+    const std::size_t k = job / seeds, replica = job % seeds;
+    SweepRun r;
+    r.phi = ps.system.phi;
+    r.rate = rates[k];
+    r.seed = ps.system.seed + job;  // independent samples for the fit
+    r.dir = (std::filesystem::path(outDir) /
+             (seeds == 1 ? fmt::format("rate_{:02d}", k) : fmt::format("rate_{:02d}_seed_{}", k, replica)))
+                .string();
+    r.sceneNote = fmt::format("\n# flow-curve run {} rate {}\n", job, rates[k]);
+    r.name = fmt::format("rate {}", rates[k]);
+    runs.push_back(r);
+  }
+  const std::vector<SweepPoint> swept = runSweep(ps, runs, workers, sceneText, fresh, "flowcurve");
   // One point per rate. With several seeds: the mean over seeds (combineSeeds: small systems at
   // low rates scatter far more from seed to seed than their block errors say).
   std::vector<Json> points;
   double cpu = 0;
   for (std::size_t k = 0; k < rates.size(); ++k) {
-    Json point = runs[k * seeds];
-    if (seeds > 1) {
-      for (auto& [key, value] : point.items()) {
-        if (!value.is_object() || !value.contains("mean")) continue;
-        std::vector<Json> perSeed;
-        for (std::size_t r = 0; r < seeds; ++r) perSeed.push_back(runs[k * seeds + r][key]);
-        const Json combined = combineSeeds(perSeed);
-        if (!combined["mean"].is_null()) value = combined;
-      }
-      bool stationary = true;
-      double wall = 0;
-      Json seedList = Json::array();
-      for (std::size_t r = 0; r < seeds; ++r) {
-        stationary = stationary && runs[k * seeds + r]["stationary"].get<bool>();
-        wall += runs[k * seeds + r]["wall_seconds"].get<double>();
-        seedList.push_back(runs[k * seeds + r]["seed"]);
-      }
-      point["stationary"] = stationary;
-      point["wall_seconds"] = wall;
-      point["seeds"] = seedList;
-    }
+    std::vector<Json> perSeed;
+    for (std::size_t r = 0; r < seeds; ++r) perSeed.push_back(sweepPointJson(swept[k * seeds + r]));
+    Json point = combineSeedPoints(perSeed);
     cpu += point["wall_seconds"].get<double>();
     points.push_back(point);
   }

@@ -15,6 +15,7 @@
 #include "coupling/band_fraction.hpp"
 #include "coupling/continuum_scene.hpp"
 #include "coupling/default_scenes.hpp"
+#include "coupling/ensemble.hpp"
 #include "coupling/flowcurve.hpp"
 #include "coupling/particle_scene.hpp"
 #include "particle/system_params.hpp"
@@ -126,6 +127,43 @@ double calibrateKappa(const FittedCurve& fit, double height, double rate, double
   return trialKappa * std::pow(measuredWidth / trial.interfaceWidth, 2);
 }
 
+namespace {
+
+particle::MeanSem typedMeanSem(const Json& j) {
+  if (j.is_number()) return {j.get<double>(), NAN};
+  if (!j.is_object()) return {NAN, NAN};
+  return {j.contains("mean") && j["mean"].is_number() ? j["mean"].get<double>() : NAN,
+          j.contains("sem") && j["sem"].is_number() ? j["sem"].get<double>() : NAN};
+}
+
+Json statJson(const EnsembleStat& s) { return meanSem(s.mean, s.sem); }
+
+Json optionalJson(const std::optional<bool>& v) { return v ? Json(*v) : Json(nullptr); }
+Json optionalJson(const std::optional<long long>& v) { return v ? Json(*v) : Json(nullptr); }
+
+bool bandedBy(const Json& point, const char* measure) {
+  return point.contains(measure) && point[measure]["banded"].get<bool>();
+}
+
+// The per-seed values of `measure`.`key` of the seeds that band by `gate` (null for the others).
+std::vector<particle::MeanSem> perSeedValues(const std::vector<const Json*>& runs, const char* gate,
+                                             const char* measure, const char* key) {
+  std::vector<particle::MeanSem> values;
+  for (const Json* m : runs) {
+    const bool use = bandedBy(*m, gate) && m->contains(measure) && (*m)[measure].contains(key);
+    values.push_back(use ? typedMeanSem((*m)[measure][key]) : particle::MeanSem{NAN, NAN});
+  }
+  return values;
+}
+
+Json perSeedJson(const std::vector<particle::MeanSem>& values) {
+  Json list = Json::array();
+  for (const auto& v : values) list.push_back(std::isfinite(v.mean) ? Json(v.mean) : Json(nullptr));
+  return list;
+}
+
+}  // namespace
+
 Json compareRuns(const Json& prediction, const Json& band) {
   // the band points of each rate (one per seed), in the order of their first appearance
   std::vector<std::pair<double, std::vector<const Json*>>> byRate;
@@ -155,6 +193,7 @@ Json compareRuns(const Json& prediction, const Json& band) {
     allBanded = bandedSeeds == static_cast<int>(runs.size());
     return allBanded ? combineSeeds(values) : meanSem(NAN, NAN);
   };
+  constexpr double kResolution = 0.05;  // the fraction difference a comparison must resolve
   Json rows = Json::array();
   for (const auto& [rate, runs] : byRate) {
     const Json* p = findByRate(prediction["predictions"], rate);
@@ -178,21 +217,51 @@ Json compareRuns(const Json& prediction, const Json& band) {
     row["fraction_difference"] = std::isfinite(df) ? Json(df) : Json(nullptr);
     row["seeds"] = runs.size();
     row["measured_banded_seeds"] = bandedSeeds;
+    // the mean over the seeds that band, however many they are (the table shows "k/K banded")
+    const particle::MeanSem predictedFraction = typedMeanSem((*p)["fraction_high"]);
+    const EnsembleStat fractionBanded = ensembleOf(perSeedValues(runs, "band", "band", "fraction_high"));
+    row["measured_fraction_banded"] = statJson(fractionBanded);
+    const Decision fractionDecision = decide(predictedFraction, fractionBanded, kResolution);
+    Json within = {{"fraction", optionalJson(fractionDecision.within2se)}};
+    Json toResolve = {{"fraction", optionalJson(fractionDecision.seedsToResolve)}};
     // the model-free measure (coupling/band_fraction.hpp), beside the tanh-pair one
     if (runs.front()->contains("band_threshold")) {
       row["measured_fraction_threshold"] =
           ensemble(runs, "band_threshold", "fraction_high", banded, bandedSeeds);
       row["measured_banded_threshold"] = banded;
       row["measured_banded_threshold_seeds"] = bandedSeeds;
-      Json perSeed = Json::array();
-      for (const Json* m : runs) {
-        const Json& t = (*m)["band_threshold"];
-        perSeed.push_back(t["banded"].get<bool>() ? t["fraction_high"]["mean"] : Json(nullptr));
-      }
-      row["measured_fraction_threshold_per_seed"] = perSeed;
+      const auto perSeed = perSeedValues(runs, "band_threshold", "band_threshold", "fraction_high");
+      row["measured_fraction_threshold_per_seed"] = perSeedJson(perSeed);
       const double dt = meanOf(row["predicted_fraction"]) - meanOf(row["measured_fraction_threshold"]);
       row["fraction_difference_threshold"] = std::isfinite(dt) ? Json(dt) : Json(nullptr);
+      const EnsembleStat thresholdBanded = ensembleOf(perSeed);
+      row["measured_fraction_threshold_banded"] = statJson(thresholdBanded);
+      const Decision d = decide(predictedFraction, thresholdBanded, kResolution);
+      within["fraction_threshold"] = optionalJson(d.within2se);
+      toResolve["fraction_threshold"] = optionalJson(d.seedsToResolve);
     }
+    // band densities: predicted where the prediction has them (the two-field model), measured
+    // over the seeds that band by the threshold measure (whose plateau bins they average)
+    for (const char* side : {"low", "high"}) {
+      const std::string key = std::string("phi_") + side;
+      const particle::MeanSem predicted =
+          p->contains(key) ? typedMeanSem((*p)[key]) : particle::MeanSem{NAN, NAN};
+      row["predicted_" + key] = meanSem(predicted.mean, predicted.sem);
+      const auto perSeed = perSeedValues(runs, "band_threshold", "band_density", key.c_str());
+      const EnsembleStat measured = ensembleOf(perSeed);
+      row["measured_" + key] = statJson(measured);
+      row["measured_" + key + "_per_seed"] = perSeedJson(perSeed);
+      within[key] = optionalJson(decide(predicted, measured, kResolution).within2se);
+    }
+    int drifting = 0;
+    for (const Json* m : runs) {
+      if (!m->contains("band_density")) continue;
+      const Json& d = (*m)["band_density"];
+      drifting += d["drifting_low"].get<bool>() || d["drifting_high"].get<bool>() ? 1 : 0;
+    }
+    row["measured_density_drifting_seeds"] = drifting;
+    row["within_2se"] = within;
+    row["seeds_to_resolve_0.05"] = toResolve;
     rows.push_back(row);
   }
   return rows;

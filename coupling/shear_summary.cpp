@@ -1,5 +1,7 @@
 #include "coupling/shear_summary.hpp"
 
+#include <cmath>
+
 namespace rheoband::coupling {
 
 Json stageJson(const particle::StageResult& stage) {
@@ -18,6 +20,14 @@ Json stageJson(const particle::StageResult& stage) {
   return j;
 }
 
+Json steadyJson(const SteadyWindow& window) {
+  Json j = stageJson(window.stage);
+  j["steady_start_strain"] = window.startStrain;
+  j["drift_sigma"] = window.judgement.driftSigma;
+  j["stationary"] = window.judgement.stationary;
+  return j;
+}
+
 Json bandFitJson(const particle::TanhPairFit& f) {
   Json j;
   j["banded"] = f.banded;
@@ -30,6 +40,29 @@ Json bandFitJson(const particle::TanhPairFit& f) {
   j["interface_width"] = meanSem(f.interfaceWidth, f.interfaceWidthSem);
   j["chi2"] = f.chi2;
   j["dof"] = f.dof;
+  return j;
+}
+
+Json bandDensityJson(const particle::BandDensityResult& d) {
+  auto finite = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  Json j;
+  j["phi_low"] = meanSem(d.low.mean, d.low.sem);
+  j["phi_high"] = meanSem(d.high.mean, d.high.sem);
+  j["phi_mean"] = finite(d.phiMean);
+  j["slope_low"] = meanSem(d.low.slope, d.low.slopeSem);
+  j["slope_high"] = meanSem(d.high.slope, d.high.slopeSem);
+  j["change_low"] = finite(d.low.change);
+  j["change_high"] = finite(d.high.change);
+  j["drifting_low"] = d.low.drifting;
+  j["drifting_high"] = d.high.drifting;
+  j["plateau_bins_low"] = d.lowBins.size();
+  j["plateau_bins_high"] = d.highBins.size();
+  Json series = Json::array();
+  for (const auto& w : d.windows) {
+    series.push_back({{"strain_end", w.strainEnd}, {"phi_low", finite(w.phiLow)},
+                      {"phi_high", finite(w.phiHigh)}, {"phi_mean", finite(w.phiMean)}});
+  }
+  j["window_series"] = series;
   return j;
 }
 

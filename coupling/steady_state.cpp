@@ -47,4 +47,19 @@ SteadyState detectSteadyState(const std::vector<double>& series, std::size_t ear
   return r;
 }
 
+SteadyWindow steadyWindow(const particle::ShearRunResult& run, int blocks, double rate,
+                          const particle::SystemParams& system) {
+  const auto& stress = run.series["stress_xy"];
+  const auto firstUser = static_cast<std::size_t>(run.stages.front().firstSample);
+  SteadyWindow w;
+  w.judgement = detectSteadyState(stress, firstUser);
+  w.stage = particle::summarizeWindow(run.series, w.judgement.start, stress.size() - w.judgement.start,
+                                      blocks, rate, system);
+  w.stage.steps = run.steps;
+  w.stage.wallSeconds = run.wallSeconds;
+  w.stage.nsPerParticleStep = run.nsPerParticleStep;
+  w.startStrain = run.series.strain[w.judgement.start];
+  return w;
+}
+
 }  // namespace rheoband::coupling

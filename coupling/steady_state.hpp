@@ -6,6 +6,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "particle/shear_run.hpp"
+#include "particle/system_params.hpp"
+
 namespace rheoband::coupling {
 
 struct SteadyState {
@@ -15,5 +18,17 @@ struct SteadyState {
 };
 
 SteadyState detectSteadyState(const std::vector<double>& series, std::size_t earliest);
+
+// The stationary part of a one-stage steady-shear run: the judgement above on its stress_xy
+// series (never earlier than the stage's measurement window), and the means with block errors of
+// every series over that window. flowcurve, surface and shear report the same numbers.
+struct SteadyWindow {
+  particle::StageResult stage;  // means over the stationary window; steps and timings of the run
+  SteadyState judgement;
+  double startStrain = 0.0;     // strain at the first sample of the stationary window
+};
+
+SteadyWindow steadyWindow(const particle::ShearRunResult& run, int blocks, double rate,
+                          const particle::SystemParams& system);
 
 }  // namespace rheoband::coupling

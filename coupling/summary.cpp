@@ -18,13 +18,24 @@ Json meanSem(double mean, double sem) {
 }
 
 Json combineSeeds(const std::vector<Json>& values) {
-  std::vector<double> means, sems;
+  std::vector<particle::MeanSem> typed;
   for (const Json& v : values) {
     if (!v.is_object() || !v.contains("mean") || !v["mean"].is_number()) continue;
-    means.push_back(v["mean"].get<double>());
-    sems.push_back(v.contains("sem") && v["sem"].is_number() ? v["sem"].get<double>() : 0.0);
+    typed.push_back({v["mean"].get<double>(),
+                     v.contains("sem") && v["sem"].is_number() ? v["sem"].get<double>() : 0.0});
   }
-  if (means.empty()) return meanSem(NAN, NAN);
+  const particle::MeanSem c = combineSeedValues(typed);
+  return meanSem(c.mean, c.sem);
+}
+
+particle::MeanSem combineSeedValues(const std::vector<particle::MeanSem>& values) {
+  std::vector<double> means, sems;
+  for (const auto& v : values) {
+    if (!std::isfinite(v.mean)) continue;
+    means.push_back(v.mean);
+    sems.push_back(std::isfinite(v.sem) ? v.sem : 0.0);
+  }
+  if (means.empty()) return {NAN, NAN};
   const double n = static_cast<double>(means.size());
   double m = 0, var = 0, sem2 = 0;
   for (double x : means) m += x;
@@ -32,7 +43,7 @@ Json combineSeeds(const std::vector<Json>& values) {
   for (double x : means) var += (x - m) * (x - m);
   var /= std::max(1.0, n - 1.0);
   for (double e : sems) sem2 += e * e;
-  return meanSem(m, std::max(std::sqrt(var / n), std::sqrt(sem2) / n));
+  return {m, std::max(std::sqrt(var / n), std::sqrt(sem2) / n)};
 }
 
 void writeJsonFile(const std::string& dir, const Json& content, const std::string& name) {

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "particle/block_average.hpp"
+
 namespace rheoband::coupling {
 
 using Json = nlohmann::ordered_json;
@@ -17,6 +19,9 @@ Json meanSem(double mean, double sem);
 // slowly evolving system scatter more from seed to seed than their block errors say, and one
 // run has no seed-to-seed error. Values without a mean are left out; none at all gives nulls.
 Json combineSeeds(const std::vector<Json>& values);
+// The same rule on typed values (entries with a non-finite mean are left out, a non-finite sem
+// counts as 0; none left gives NaN, NaN).
+particle::MeanSem combineSeedValues(const std::vector<particle::MeanSem>& values);
 
 // Creates DIR if needed and writes DIR/NAME through a temporary file and a rename, so a reader
 // never sees half a file.

@@ -38,9 +38,12 @@ void registerBand(CLI::App& app) {
     const coupling::Scene scene = loadScene(cmd->common, kDefaultBandScene);
     const auto summary = coupling::runBand(scene, cmd->common.out, cmd->fresh);
     for (const auto& p : summary["points"]) {
-      std::printf("band: rate %.4g banded %s fluid fraction %s interface width %s\n",
+      const auto& d = p["band_density"];
+      std::printf("band: rate %.4g banded %s fluid fraction %s interface width %s phi_low %s%s phi_high %s%s\n",
                   p["rate"].get<double>(), p["band"]["banded"].get<bool>() ? "yes" : "no",
-                  p["band"]["fraction_high"].dump().c_str(), p["band"]["interface_width"].dump().c_str());
+                  p["band"]["fraction_high"].dump().c_str(), p["band"]["interface_width"].dump().c_str(),
+                  d["phi_low"].dump().c_str(), d["drifting_low"].get<bool>() ? " (drifting)" : "",
+                  d["phi_high"].dump().c_str(), d["drifting_high"].get<bool>() ? " (drifting)" : "");
     }
   });
 }

@@ -65,6 +65,9 @@ void runShearCommand(const ShearCommand& cmd) {
     const particle::ShearRunResult result = particle::runShear(ps.system, ps.integrator, options);
     const auto& stage = result.stages.front();
     summary.update(coupling::stageJson(stage));
+    // the stationary part judged from the data, as flowcurve and surface judge their runs
+    summary["steady"] = coupling::steadyJson(
+        coupling::steadyWindow(result, ps.blocks, ps.rates.front(), ps.system));
     summary["steps"] = result.steps;
     summary["wall_seconds"] = result.wallSeconds;
     summary["ns_per_particle_step"] = result.nsPerParticleStep;

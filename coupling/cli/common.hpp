@@ -25,6 +25,7 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 // process exit status; std::invalid_argument from anywhere becomes a one-line error and exit 2.
 void registerShear(CLI::App& app);
 void registerFlowCurve(CLI::App& app);
+void registerSurface(CLI::App& app);
 void registerBand(CLI::App& app);
 void registerPipeline(CLI::App& app);
 void registerCompare(CLI::App& app);

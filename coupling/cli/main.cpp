@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);
   rheoband::cli::registerFlowCurve(app);
+  rheoband::cli::registerSurface(app);
   rheoband::cli::registerFit(app);
   rheoband::cli::registerPredict(app);
   rheoband::cli::registerValidate(app);

@@ -35,6 +35,11 @@ expect "is not valid TOML" shear "$work/broken.toml"
 printf '[shear]\nrate = 1e-3\n' >"$work/one_rate.toml"
 expect "flowcurve needs scene key shear.rates" flowcurve "$work/one_rate.toml"
 expect "scene keys shear.rate and shear.rates are exclusive" flowcurve --set shear.rate=1e-3
+expect "surface needs scene key surface.phis" surface --set 'shear.rates=[1e-3, 2e-3]'
+expect "surface.phis = [0.7, 0.6] must be increasing" surface --set 'surface.phis=[0.7, 0.6]' --set 'shear.rates=[1e-3, 2e-3]'
+expect "surface.phis has the value 1 outside the allowed range (0, 1)" surface --set 'surface.phis=[0.7, 1]' --set 'shear.rates=[1e-3, 2e-3]'
+expect "surface.phis = [0.7] must hold at least 2 values" surface --set 'surface.phis=[0.7]' --set 'shear.rates=[1e-3, 2e-3]'
+expect "shear.rates = [0.002, 0.001] must be increasing" surface --set 'surface.phis=[0.6, 0.7]' --set 'shear.rates=[2e-3, 1e-3]'
 [ -e "$work/out/summary.json" ] && { echo "FAIL: a rejected scene wrote a summary"; failures=$((failures + 1)); }
-echo "$((13 - failures)) passed, $failures failed"
+echo "$((18 - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

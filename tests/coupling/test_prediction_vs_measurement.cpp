@@ -8,6 +8,7 @@
 
 #include "continuum/flow_curve.hpp"
 #include "continuum/steady.hpp"
+#include "coupling/ensemble.hpp"
 #include "coupling/pipeline.hpp"
 #include "particle/observables/band_analysis.hpp"
 
@@ -109,4 +110,98 @@ TEST(PredictionVsMeasurement, CompareAveragesTheSeedsOfEachRate) {
   EXPECT_TRUE(rows[1]["measured_fraction"]["mean"].is_null());
   EXPECT_TRUE(rows[1]["fraction_difference"].is_null());
   EXPECT_TRUE(rows[1]["measured_fraction_threshold_per_seed"][1].is_null());
+}
+
+// Ensemble statistics and the decision, on an exact case: three seeds 0.16, 0.12, 0.32 (sd^2 =
+// 0.0112) against a prediction of 0.2 +- 0.02; (2 sd / 0.05)^2 = 17.92 seeds resolve 0.05.
+TEST(EnsembleDecision, MeanScatterWithinTwoErrorsAndSeedsToResolve) {
+  const coupling::EnsembleStat s = coupling::ensembleOf({{0.16, 0.01}, {0.12, 0.01}, {0.32, 0.01}, {NAN, NAN}});
+  EXPECT_EQ(s.seeds, 3u);
+  EXPECT_NEAR(s.mean, 0.2, 1e-16);
+  EXPECT_NEAR(s.sd, std::sqrt(0.0112), 1e-16);
+  EXPECT_NEAR(s.sem, std::sqrt(0.0112 / 3.0), 1e-16);
+  const auto close = coupling::decide({0.2, 0.02}, s, 0.05);
+  ASSERT_TRUE(close.within2se.has_value());
+  EXPECT_TRUE(*close.within2se);
+  ASSERT_TRUE(close.seedsToResolve.has_value());
+  EXPECT_EQ(*close.seedsToResolve, 18);
+  // 0.3 away: more than 2 sqrt(0.02^2 + 0.0112 / 3) = 0.129
+  EXPECT_FALSE(*coupling::decide({0.5, 0.02}, s, 0.05).within2se);
+  // 0.12 away with sem 0.06 and 0.02: 2 sqrt(0.004) = 0.1265, just within
+  const coupling::EnsembleStat two = coupling::ensembleOf({{0.38, 0.01}, {0.26, 0.01}});
+  EXPECT_TRUE(*coupling::decide({0.2, 0.02}, two, 0.05).within2se);
+  EXPECT_EQ(*coupling::decide({0.2, 0.02}, two, 0.05).seedsToResolve, 12);  // 1600 x 0.0072 = 11.52
+  // one seed: no scatter, so no seed count; no prediction: no decision
+  const coupling::EnsembleStat one = coupling::ensembleOf({{0.3, 0.01}});
+  EXPECT_FALSE(coupling::decide({0.3, 0.02}, one, 0.05).seedsToResolve.has_value());
+  EXPECT_FALSE(coupling::decide({NAN, NAN}, s, 0.05).within2se.has_value());
+  // seeds that agree to 1e-4: two are enough
+  EXPECT_EQ(*coupling::decide({0.3, 0.0}, coupling::ensembleOf({{0.3, 0.0}, {0.3001, 0.0}}), 0.05).seedsToResolve, 2);
+}
+
+// compare rows on a synthetic ensemble (three seeds at two rates): band densities predicted where
+// the prediction has them and null where it has not (the one-field prediction), measured over the
+// seeds that band by the threshold measure; the mean over the banded seeds when one does not band;
+// the decision per quantity; the seeds whose densities drift.
+TEST(PredictionVsMeasurement, CompareRowsCarryDensitiesAndDecisions) {
+  using coupling::meanSem;
+  coupling::Json prediction = {{"predictions",
+                                {{{"rate", 5e-4},
+                                  {"banded", true},
+                                  {"fraction_high", meanSem(0.2, 0.02)},
+                                  {"selected_stress", meanSem(9e-4, 1e-5)},
+                                  {"interface_width", meanSem(5.0, 0.5)},
+                                  {"phi_low", meanSem(0.70, 0.002)},
+                                  {"phi_high", meanSem(0.64, 0.003)}},
+                                 {{"rate", 1e-3},
+                                  {"banded", true},
+                                  {"fraction_high", meanSem(0.2, 0.02)},
+                                  {"selected_stress", meanSem(9e-4, 1e-5)},
+                                  {"interface_width", meanSem(5.0, 0.5)}}}}};
+  auto point = [](double rate, double fraction, bool banded, double phiLow, double phiHigh, bool drift) {
+    const coupling::Json measure = {{"banded", banded},
+                                    {"fraction_high", meanSem(fraction, 0.01)},
+                                    {"interface_width", meanSem(4.0, 0.1)}};
+    return coupling::Json{{"rate", rate},
+                          {"stress_xy", meanSem(9e-4, 1e-6)},
+                          {"band", measure},
+                          {"band_threshold", measure},
+                          {"band_density",
+                           {{"phi_low", meanSem(phiLow, 0.001)},
+                            {"phi_high", meanSem(phiHigh, 0.001)},
+                            {"drifting_low", false},
+                            {"drifting_high", drift}}}};
+  };
+  coupling::Json band = {{"points",
+                          {point(5e-4, 0.16, true, 0.70, 0.63, false), point(1e-3, 0.38, true, 0.71, 0.66, true),
+                           point(5e-4, 0.12, true, 0.69, 0.62, false), point(1e-3, 0.39, false, 0.70, 0.68, false),
+                           point(5e-4, 0.32, true, 0.71, 0.65, true), point(1e-3, 0.26, true, 0.72, 0.64, false)}}};
+  const auto rows = coupling::compareRuns(prediction, band);
+  ASSERT_EQ(rows.size(), 2u);
+  const auto& a = rows[0];
+  EXPECT_EQ(a["predicted_phi_low"], meanSem(0.70, 0.002));
+  EXPECT_EQ(a["predicted_phi_high"], meanSem(0.64, 0.003));
+  EXPECT_NEAR(a["measured_phi_low"]["mean"].get<double>(), 0.70, 1e-15);
+  EXPECT_NEAR(a["measured_phi_low"]["sem"].get<double>(), 0.01 / std::sqrt(3.0), 1e-15);
+  const double highMean = (0.63 + 0.62 + 0.65) / 3.0;
+  EXPECT_NEAR(a["measured_phi_high"]["mean"].get<double>(), highMean, 1e-15);
+  EXPECT_EQ(a["measured_phi_high_per_seed"], coupling::Json({0.63, 0.62, 0.65}));
+  EXPECT_TRUE(a["within_2se"]["phi_low"].get<bool>());
+  EXPECT_TRUE(a["within_2se"]["phi_high"].get<bool>());  // 0.0067 against 2 x 0.0093
+  EXPECT_TRUE(a["within_2se"]["fraction_threshold"].get<bool>());
+  EXPECT_EQ(a["seeds_to_resolve_0.05"]["fraction_threshold"].get<int>(), 18);
+  EXPECT_EQ(a["seeds_to_resolve_0.05"]["fraction"].get<int>(), 18);
+  EXPECT_EQ(a["measured_density_drifting_seeds"].get<int>(), 1);
+  const auto& b = rows[1];
+  EXPECT_TRUE(b["predicted_phi_low"]["mean"].is_null());  // the one-field prediction has none
+  EXPECT_TRUE(b["within_2se"]["phi_low"].is_null());
+  EXPECT_TRUE(b["measured_fraction_threshold"]["mean"].is_null());  // a seed does not band
+  EXPECT_EQ(b["measured_banded_threshold_seeds"].get<int>(), 2);
+  EXPECT_NEAR(b["measured_fraction_threshold_banded"]["mean"].get<double>(), 0.32, 1e-15);
+  EXPECT_NEAR(b["measured_fraction_threshold_banded"]["sem"].get<double>(), 0.06, 1e-15);
+  EXPECT_TRUE(b["within_2se"]["fraction_threshold"].get<bool>());  // 0.12 against 0.1265
+  EXPECT_EQ(b["seeds_to_resolve_0.05"]["fraction_threshold"].get<int>(), 12);
+  EXPECT_NEAR(b["measured_phi_low"]["mean"].get<double>(), 0.715, 1e-15);  // seeds 1 and 3
+  EXPECT_TRUE(b["measured_phi_low_per_seed"][1].is_null());
+  EXPECT_EQ(b["measured_density_drifting_seeds"].get<int>(), 1);
 }

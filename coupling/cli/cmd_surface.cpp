@@ -1,0 +1,31 @@
+// rheoband surface SCENE: small-N steady shear on the grid surface.phis x shear.rates.
+#include <cstdio>
+#include <memory>
+
+#include "coupling/cli/common.hpp"
+#include "coupling/surface_sweep.hpp"
+
+namespace rheoband::cli {
+
+namespace {
+struct SurfaceCommand {
+  CommonOptions common;
+  bool fresh = false;
+};
+}  // namespace
+
+void registerSurface(CLI::App& app) {
+  auto cmd = std::make_shared<SurfaceCommand>();
+  auto* sub = app.add_subcommand(
+      "surface", "steady-shear runs on a grid of volume fractions x rates: stress and normal stress");
+  addCommonOptions(*sub, cmd->common, false);
+  sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
+  sub->callback([cmd]() {
+    const coupling::Scene scene = loadScene(cmd->common);
+    const auto result = coupling::runSurface(scene, cmd->common.out, cmd->fresh);
+    std::printf("surface: %zu x %zu points written to %s/surface.json\n", result.surface.phi.size(),
+                result.surface.rate.size(), cmd->common.out.c_str());
+  });
+}
+
+}  // namespace rheoband::cli
