@@ -267,6 +267,21 @@ Json compareRuns(const Json& prediction, const Json& band) {
   return rows;
 }
 
+std::string meanSemCell(const Json& j) {
+  if (!j.is_object() || !j.contains("mean") || !j["mean"].is_number()) return "-";
+  return j.contains("sem") && j["sem"].is_number()
+             ? fmt::format("{:.4g} ± {:.2g}", j["mean"].get<double>(), j["sem"].get<double>())
+             : fmt::format("{:.4g}", j["mean"].get<double>());
+}
+
+std::string measuredCell(const Json& row, const char* value, const char* bandedSeedsKey) {
+  const int seeds = row["seeds"].get<int>();
+  const int bandedSeeds = row.value(bandedSeedsKey, 0);
+  if (bandedSeeds == 0) return fmt::format("not banded (0/{})", seeds);
+  const std::string text = meanSemCell(row.contains(value) ? row[value] : Json());
+  return bandedSeeds == seeds ? text : fmt::format("{} ({}/{} banded)", text, bandedSeeds, seeds);
+}
+
 const char* defaultPipelineScene() { return kPipelineDefaultScene; }
 
 Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {

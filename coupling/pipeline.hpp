@@ -33,6 +33,12 @@ double calibrateKappa(const FittedCurve& fit, double height, double rate, double
 // `comparison` rows from a prediction and a band summary (matched by rate).
 Json compareRuns(const Json& prediction, const Json& band);
 
+// Table cells: "mean ± sem" ("mean" without a sem, "-" without a mean), and a measured column
+// over the seeds: the value when every seed bands, "mean ± sem (k/K banded)" when k of K do,
+// "not banded (0/K)" when none does (row[value], row[bandedSeedsKey] of row["seeds"]).
+std::string meanSemCell(const Json& j);
+std::string measuredCell(const Json& row, const char* value, const char* bandedSeedsKey);
+
 Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh);
 
 // The embedded default scene of `rheoband pipeline` (docs/pipeline.md records the search).

@@ -16,21 +16,8 @@ struct PipelineCommand {
   bool fresh = false;
 };
 
-std::string cell(const coupling::Json& j) {
-  if (!j.is_object() || !j["mean"].is_number()) return "-";
-  return j["sem"].is_number() ? fmt::format("{:.4g} ± {:.2g}", j["mean"].get<double>(), j["sem"].get<double>())
-                              : fmt::format("{:.4g}", j["mean"].get<double>());
-}
-
-// A measured column over the seeds: the ensemble when every seed bands, the mean over the seeds
-// that band with their count when only some do, and "not banded (0/K)" when none does.
-std::string measuredCell(const coupling::Json& row, const char* banded, const char* bandedSeedsKey) {
-  const int seeds = row["seeds"].get<int>();
-  const int bandedSeeds = row.value(bandedSeedsKey, 0);
-  if (bandedSeeds == 0) return fmt::format("not banded (0/{})", seeds);
-  const std::string value = cell(row[banded]);
-  return bandedSeeds == seeds ? value : fmt::format("{} ({}/{} banded)", value, bandedSeeds, seeds);
-}
+using coupling::meanSemCell;
+using coupling::measuredCell;
 
 std::string yesNo(const coupling::Json& j) {
   if (!j.is_boolean()) return "-";
@@ -48,13 +35,13 @@ void printTable(const coupling::Json& summary) {
   for (const auto& r : summary["comparison"]) {
     const bool threshold = r.contains("measured_fraction_threshold_banded");
     std::printf("%-9.4g %-18s %-30s %-30s %-9s %-10s %-22s %-22s\n", r["rate"].get<double>(),
-                cell(r["predicted_fraction"]).c_str(),
+                meanSemCell(r["predicted_fraction"]).c_str(),
                 measuredCell(r, "measured_fraction_banded", "measured_banded_seeds").c_str(),
                 threshold ? measuredCell(r, "measured_fraction_threshold_banded", "measured_banded_threshold_seeds").c_str()
                           : "-",
                 yesNo(r["within_2se"].value(threshold ? "fraction_threshold" : "fraction", coupling::Json())).c_str(),
                 number(r["seeds_to_resolve_0.05"].value(threshold ? "fraction_threshold" : "fraction", coupling::Json())).c_str(),
-                cell(r["predicted_stress"]).c_str(), cell(r["measured_stress"]).c_str());
+                meanSemCell(r["predicted_stress"]).c_str(), meanSemCell(r["measured_stress"]).c_str());
   }
   std::printf("* of the threshold fraction over its banded seeds: prediction and measurement within two\n"
               "  combined standard errors; seeds that would resolve 0.05 at two standard errors\n");
@@ -63,9 +50,9 @@ void printTable(const coupling::Json& summary) {
   for (const auto& r : summary["comparison"]) {
     const int seeds = r["seeds"].get<int>();
     std::printf("%-9.4g %-22s %-30s %-22s %-30s %-14s\n", r["rate"].get<double>(),
-                cell(r["predicted_phi_low"]).c_str(),
+                meanSemCell(r["predicted_phi_low"]).c_str(),
                 measuredCell(r, "measured_phi_low", "measured_banded_threshold_seeds").c_str(),
-                cell(r["predicted_phi_high"]).c_str(),
+                meanSemCell(r["predicted_phi_high"]).c_str(),
                 measuredCell(r, "measured_phi_high", "measured_banded_threshold_seeds").c_str(),
                 fmt::format("{}/{} seeds", r.value("measured_density_drifting_seeds", 0), seeds).c_str());
   }

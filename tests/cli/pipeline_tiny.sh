@@ -67,6 +67,17 @@ with h5py.File(f"{w}/p/band/band.h5") as h:
     g = h["rate_00"]
     assert g["centred_window_local_rate"].shape == (len(series), g["y"].shape[0])
     assert list(g["window_strain_end"][:]) == [s["strain_end"] for s in series]
+# band densities: per-window plateau densities whose mean is the point's, inside [0, 1.2]
+d = pt["band_density"]
+assert len(d["window_series"]) == pt["band"]["windows"]
+low = [x["phi_low"] for x in d["window_series"]]
+high = [x["phi_high"] for x in d["window_series"]]
+assert abs(d["phi_low"]["mean"] - sum(low) / len(low)) <= 1e-12 and abs(d["phi_high"]["mean"] - sum(high) / len(high)) <= 1e-12
+assert all(0.0 < v < 1.2 for v in low + high)
+row = rows[0]
+assert row["predicted_phi_low"] == {"mean": None, "sem": None}  # the one-field prediction has none
+for key in ["within_2se", "seeds_to_resolve_0.05", "measured_phi_low", "measured_phi_high", "measured_fraction_threshold_banded"]:
+    assert key in row, key
 print("pipeline files round-trip")
 PY
 # too few rates for the fit: exit 2, the earlier fit untouched

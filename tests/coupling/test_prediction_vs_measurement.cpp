@@ -205,3 +205,21 @@ TEST(PredictionVsMeasurement, CompareRowsCarryDensitiesAndDecisions) {
   EXPECT_TRUE(b["measured_phi_low_per_seed"][1].is_null());
   EXPECT_EQ(b["measured_density_drifting_seeds"].get<int>(), 1);
 }
+
+// The printed table's measured cells are never empty: every seed banded gives the ensemble,
+// some give the mean over those with their count, none says so.
+TEST(PredictionVsMeasurement, MeasuredCellsSayHowManySeedsBanded) {
+  using coupling::meanSem;
+  coupling::Json row = {{"seeds", 2},
+                        {"measured_banded_seeds", 2},
+                        {"measured_fraction_banded", meanSem(0.384, 0.049)}};
+  EXPECT_EQ(coupling::measuredCell(row, "measured_fraction_banded", "measured_banded_seeds"), "0.384 ± 0.049");
+  row["measured_banded_seeds"] = 1;
+  row["measured_fraction_banded"] = meanSem(0.378, 0.02);
+  EXPECT_EQ(coupling::measuredCell(row, "measured_fraction_banded", "measured_banded_seeds"),
+            "0.378 ± 0.02 (1/2 banded)");
+  row["measured_banded_seeds"] = 0;
+  EXPECT_EQ(coupling::measuredCell(row, "measured_fraction_banded", "measured_banded_seeds"), "not banded (0/2)");
+  EXPECT_EQ(coupling::meanSemCell(meanSem(NAN, NAN)), "-");
+  EXPECT_EQ(coupling::meanSemCell(meanSem(9.12e-4, NAN)), "0.000912");
+}
