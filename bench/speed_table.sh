@@ -2,7 +2,9 @@
 # The engine against stock LAMMPS, side by side in one run, one core each (pinned to the same
 # CPU), at the benchmark state point (phi 0.75, u 2e-4, b 2, rate 1e-4, dt 0.02): ns per
 # particle-step for every SIMD path this CPU runs, then LAMMPS's, as a Markdown table headed by
-# the CPU's model and SIMD flags (docs/benchmarks.md).
+# the CPU's model and SIMD flags (docs/benchmarks.md). Each figure is the best of ROUNDS runs
+# (default 3), the engines taking turns, so that both see the same minutes of a machine whose
+# speed drifts.
 # usage: bench/speed_table.sh [N ...]         (default 1000 20000; needs the release build and
 #                                               `apt-get install lammps`)
 set -euo pipefail
@@ -13,6 +15,7 @@ command -v lmp >/dev/null || { echo "speed_table: install LAMMPS first: apt-get 
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(1000 20000)
 cpu=${SPEED_TABLE_CPU:-1}  # the core both engines run on
+rounds=${ROUNDS:-3}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -43,17 +46,24 @@ header="| N |"; rule="|---|"
 for p in "${paths[@]}"; do header+=" rheoband $p |"; rule+="---|"; done
 header+=" LAMMPS | LAMMPS / rheoband (${paths[-1]}) |"; rule+="---|---|"
 echo "$header"; echo "$rule"
+min() { /usr/bin/python3 -c "import sys; print(min(float(a) for a in sys.argv[1:]))" "$@"; }
 for n in "${sizes[@]}"; do
-  row="| $n |"; best=""
-  for p in "${paths[@]}"; do
-    ns=$(RHEOBAND_SIMD=$p taskset -c "$cpu" "$bench" "$n" --threads 1 | tail -1 |
-         /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['ns_per_particle_step'])")
-    row+=" $ns |"; best=$ns
+  declare -A runs=()
+  lmp_runs=()
+  for round in $(seq "$rounds"); do
+    for p in "${paths[@]}"; do
+      runs[$p]+=" $(RHEOBAND_SIMD=$p taskset -c "$cpu" "$bench" "$n" --threads 1 | tail -1 |
+        /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['ns_per_particle_step'])")"
+    done
+    lmp_runs+=("$(lammps_ns "$n")")
   done
-  lmp_ns=$(lammps_ns "$n")
+  row="| $n |"
+  for p in "${paths[@]}"; do best=$(min ${runs[$p]}); row+=" $best |"; done
+  lmp_ns=$(min "${lmp_runs[@]}")
   ratio=$(/usr/bin/python3 -c "print('%.1f' % ($lmp_ns/$best))")
   echo "$row $lmp_ns | ${ratio}x |"
+  unset runs
 done
 echo
-echo "ns per particle-step; bench_particle at phi 0.75, u 2e-4, b 2, rate 1e-4, dt 0.02, skin 0.3;"
+echo "ns per particle-step, best of $rounds; bench_particle at phi 0.75, u 2e-4, b 2, rate 1e-4, dt 0.02, skin 0.3;"
 echo "LAMMPS (Debian's lammps) with bench/lammps/in.shear, pair_style table + granular, skin 0.2."

@@ -1,4 +1,5 @@
 #include "coupling/continuum_scene.hpp"
+#include "coupling/surface_data.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -118,55 +119,12 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
   return curve;
 }
 
-namespace {
-
-std::vector<double> numberList(const Json& j, const std::string& file, const std::string& key) {
-  if (!j.is_array()) {
-    throw std::invalid_argument(fmt::format("surface file '{}': {} must be a list of numbers", file, key));
-  }
-  std::vector<double> v;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) {
-      throw std::invalid_argument(fmt::format("surface file '{}': {}[{}] = {} is not a number", file,
-                                              key, i, j[i].dump()));
-    }
-    v.push_back(j[i].get<double>());
-  }
-  return v;
-}
-
-std::vector<std::vector<double>> numberTable(const Json& j, const std::string& file,
-                                             const std::string& key) {
-  if (!j.is_array()) {
-    throw std::invalid_argument(
-        fmt::format("surface file '{}': {} must be a list of rows (one per phi)", file, key));
-  }
-  std::vector<std::vector<double>> t;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    t.push_back(numberList(j[i], file, fmt::format("{}[{}]", key, i)));
-  }
-  return t;
-}
-
-}  // namespace
 
 continuum::SurfaceGrid loadSurfaceFile(const std::string& path) {
-  const Json j = readJsonFile(path);
-  if (!j.is_object()) {
-    throw std::invalid_argument(fmt::format("surface file '{}' is not a JSON object", path));
-  }
-  for (const char* key : {"phi", "rate", "stress_xy", "pressure"}) {
-    if (!j.contains(key)) {
-      throw std::invalid_argument(fmt::format("surface file '{}' has no '{}'", path, key));
-    }
-  }
-  continuum::SurfaceGrid g;
-  g.phi = numberList(j["phi"], path, "phi");
-  g.rate = numberList(j["rate"], path, "rate");
-  g.stressXy = numberTable(j["stress_xy"], path, "stress_xy");
-  g.pressure = numberTable(j["pressure"], path, "pressure");
-  if (j.contains("stress_xy_sem")) g.stressXySem = numberTable(j["stress_xy_sem"], path, "stress_xy_sem");
-  if (j.contains("pressure_sem")) g.pressureSem = numberTable(j["pressure_sem"], path, "pressure_sem");
+  // the file format is read once, by readSurfaceFile (coupling/surface_data.hpp)
+  const Surface file = readSurfaceFile(path);
+  continuum::SurfaceGrid g{file.phi,      file.rate,        file.stressXy,
+                           file.pressure, file.stressXySem, file.pressureSem};
   continuum::validateSurfaceGrid(g, fmt::format("surface file '{}'", path));
   return g;
 }
