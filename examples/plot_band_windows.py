@@ -1,11 +1,11 @@
 #!/usr/bin/python3
-"""Band over strain in a `rheoband band` output directory (fourth search, docs/pipeline.md).
+"""Band over strain in a `rheoband band` output directory (docs/pipeline.md, "Known limits").
 
 For each rate: the threshold fraction (coupling/band_fraction.hpp, re-implemented here) of the
 mean centred local-rate profile over blocks of BLOCK unit-strain windows, its plateau rates, the
 mean band centre of the block, and the mean stress_xy of the run over the same strains.
 
-    /usr/bin/python3 examples/searches/fourth_windows.py DIR [BLOCK=4] [PNG]
+    /usr/bin/python3 examples/plot_band_windows.py DIR [BLOCK=4] [PNG]
 
 With PNG: a figure of the block fractions and the stress against strain, and of the first and
 last block's centred profiles (first rate only).
