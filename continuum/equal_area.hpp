@@ -1,8 +1,9 @@
 #pragma once
-// The local stress-selection construction (research note 1.2): the two plateau rates g_low <
-// g_high with sigma_loc(g_low) = sigma_loc(g_high) = Sigma and a vanishing weighted area
-// integral_{g_low}^{g_high} [sigma_loc - Sigma] weight(g) dg. It seeds the Newton solve and
-// decides quickly whether a curve can band at all; the solvers never impose it.
+// The local stress-selection construction: the two plateau rates g_low < g_high with
+// sigma_loc(g_low) = sigma_loc(g_high) = Sigma and a vanishing weighted area
+// integral_{g_low}^{g_high} [sigma_loc - Sigma] weight(g) dg (docs/continuum.md, "Derivations").
+// It seeds the Newton solve and decides quickly whether a curve can band at all; the solvers
+// never impose it.
 #include <optional>
 
 #include "continuum/flow_curve.hpp"

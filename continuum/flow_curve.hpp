@@ -23,7 +23,7 @@ class FlowCurve {
   virtual double rateScale() const { return 1.0; }
 };
 
-// sigma = Sigma* + a [(g - g_m)^3 - delta^2 (g - g_m)] (research note 2.1).
+// sigma = Sigma* + a [(g - g_m)^3 - delta^2 (g - g_m)] (docs/continuum.md, "Derivations").
 class CubicCurve final : public FlowCurve {
  public:
   CubicCurve(double sigmaStar, double a, double delta, double gm);
@@ -83,8 +83,8 @@ class BagnoldCurve final : public FlowCurve {
   double eta_, b_;
 };
 
-// Attractive branch decaying with rate on top of a repulsive rise (research note 4):
-// sigma = sigma_a / (1 + (g tau_a)^m) + eta g + B g^2.
+// Attractive branch decaying with rate on top of a repulsive rise:
+// sigma = sigma_a / (1 + (g tau_a)^m) + eta g + B g^2 (docs/continuum.md, "Derivations").
 class CompositeCurve final : public FlowCurve {
  public:
   CompositeCurve(double sigmaA, double tauA, double m, double eta, double b);

@@ -1,6 +1,6 @@
 #pragma once
 // The non-local (gradient) term of sigma_xy = sigma_loc(g) - [gradient term]. Which form is used
-// decides the stress-selection rule (research note 1.2):
+// decides the stress-selection rule (docs/continuum.md, "Derivations"):
 //   constant    kappa g''            -> plain equal areas of sigma_loc - Sigma
 //   dhont       kappa(g) g''         -> equal areas weighted by 1/kappa(g)
 //   divergence  (kappa(g) g')'       -> equal areas weighted by kappa(g)

@@ -1,15 +1,16 @@
 #pragma once
-// Full-periodic verification path for the steady state (research note 1.4): Newton (KINSOL) on
-// the whole period with a sparse Jacobian factored by KLU. Unknowns: the cell rates g_0..g_{N-1},
-// the stress Sigma and a drift c; equations:
+// Full-periodic verification path for the steady state (docs/continuum.md, "Derivations"):
+// Newton (KINSOL) on the whole period with a sparse Jacobian factored by KLU. Unknowns: the cell
+// rates g_0..g_{N-1}, the stress Sigma and a drift c; equations:
 //   s_i(g) - Sigma + c (D1 g)_i = 0      (N, the fourth-order cell stresses)
 //   mean(g) - Gamma = 0                 (the imposed mean rate; replaces the gauge of u)
 //   sum_i sin(2 pi (y_i - y_c)/L) (g_i - Gamma) = 0   (phase condition: the first Fourier mode
 //                                       of the band pattern is centred at y_c; pins translation)
 // The phase row is dense like the mean row on purpose: with a single-cell phase condition KLU's
-// threshold pivoting met the near-null translation modes of sharp interfaces without a usable
-// pivot and returned garbage steps (a dense LU of the same matrix was fine). The drift c keeps the system square; it must come out zero (multiply by g' and sum). This
-// path shares only the stencil with the reduced solver, so agreement checks the reduction.
+// threshold pivoting meets the near-null translation modes of sharp interfaces without a usable
+// pivot and returns garbage steps (a dense LU of the same matrix is fine). The drift c keeps the
+// system square; it must come out zero (multiply by g' and sum). This path shares only the
+// stencil with the reduced solver, so agreement checks the reduction.
 #include <vector>
 
 #include "continuum/steady.hpp"

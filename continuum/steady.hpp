@@ -1,10 +1,10 @@
 #pragma once
-// The steady banded state under an imposed mean rate (research note 1.4): KINSOL with a band
-// Jacobian on the reflection-reduced half period [0, H], H = L / (2 n): unknowns are the
-// velocity fluctuation u at the nodes (u = 0 at both ends, so the mean rate is exact), the rates
-// are the point values g_i = Gamma + (u_i - u_{i-1})/h at the cell centres, the walls are mirror
-// planes (g' = 0), and the cell stresses use fourth-order differences. The fast band sits at the
-// left wall; the full-period profile is the mirror image repeated.
+// The steady banded state under an imposed mean rate (docs/continuum.md, "Derivations"): KINSOL
+// with a band Jacobian on the reflection-reduced half period [0, H], H = L / (2 n): unknowns are
+// the velocity fluctuation u at the nodes (u = 0 at both ends, so the mean rate is exact), the
+// rates are the point values g_i = Gamma + (u_i - u_{i-1})/h at the cell centres, the walls are
+// mirror planes (g' = 0), and the cell stresses use fourth-order differences. The fast band sits at
+// the left wall; the full-period profile is the mirror image repeated.
 #include <memory>
 #include <optional>
 #include <string>

@@ -1,5 +1,6 @@
 #pragma once
-// Transient solvers on the full periodic domain [0, L) with N cells (research note 1.5):
+// Transient solvers on the full periodic domain [0, L) with N cells
+// (docs/continuum.md, "Derivations"):
 //  - relaxConstrained: the mean-constrained Allen-Cahn relaxation
 //      tau dg_i/dt = Sigma - s_i(g),   Sigma = mean_i s_i(g)
 //    with IDA (g differential, Sigma algebraic, index 1) and KLU on the sparse Jacobian
@@ -66,7 +67,7 @@ std::vector<double> crossings(const std::vector<double>& g, double height, doubl
 // Front velocity under an imposed stress: starting from the steady banded state of `problem`
 // (one band pair), the relaxation with Sigma = imposedStress runs for `duration` (in units of
 // tau); returns d y / dt of the front at the upper edge of the fast band (> 0: the fast band
-// grows). Sign change exactly at the selected stress (research note 1.2).
+// grows). Sign change exactly at the selected stress (docs/continuum.md, "Derivations").
 double frontVelocity(const SteadyProblem& problem, double imposedStress, double duration,
                      const SteadyOptions& grid = {});
 

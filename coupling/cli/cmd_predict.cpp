@@ -26,7 +26,7 @@ namespace {
 
 using coupling::writeDataset;
 
-// The cubic of the research note at three fluid fractions; runs in milliseconds.
+// The cubic of docs/continuum.md ("Analytic cases") at three fluid fractions; runs in milliseconds.
 constexpr const char* kDefaultPredictScene = R"(# rheoband default continuum prediction
 [continuum]
 height = 10.0

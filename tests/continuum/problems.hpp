@@ -7,7 +7,7 @@
 
 namespace rheoband::continuum::testing {
 
-// Cubic of the research note: a = delta = 1, g_m = 2, Sigma* = 1, so the interface width is
+// The cubic of docs/continuum.md: a = delta = 1, g_m = 2, Sigma* = 1, so the interface width is
 // w = sqrt(2 kappa).
 inline SteadyProblem cubicProblem(double kappa, double height, double rate) {
   SteadyProblem p;

@@ -1,4 +1,5 @@
-// Steady banded states against closed forms (research note 2) and independent constructions.
+// Steady banded states against closed forms (docs/continuum.md, "Derivations") and independent
+// constructions.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -141,7 +142,7 @@ TEST(SteadyCubic, NoBandingBelowTheLinearThreshold) {
   EXPECT_TRUE(above.banded) << above.message;
 }
 
-// sigma = 0.1 g + 2 g exp(-g): the verified non-symmetric case of the research note.
+// sigma = 0.1 g + 2 g exp(-g): the non-symmetric test curve of docs/continuum.md.
 SteadyProblem bumpProblem(KappaForm form, double kappaSlope) {
   SteadyProblem p;
   p.curve = std::make_shared<BumpCurve>(0.1, 2.0, 1.0);
@@ -175,7 +176,7 @@ TEST(SteadyBump, SelectedStressIsTheEqualAreaRoot) {
   const auto r = solveSteady(p, o);
   ASSERT_TRUE(r.banded) << r.message;
   EXPECT_NEAR(r.selectedStress, referenceStress(p), 1e-6);
-  EXPECT_NEAR(r.selectedStress, 0.64908943, 1e-7);  // research note, independent code
+  EXPECT_NEAR(r.selectedStress, 0.64908943, 1e-7);  // from code independent of rheoband
 }
 
 TEST(SteadyBump, EachKappaFormFollowsItsOwnRule) {
@@ -277,10 +278,11 @@ TEST(SteadyPeriodic, FullPeriodicNewtonAgreesWithTheReducedSolver) {
 namespace rheoband::continuum {
 namespace {
 
-// Invariances of the width (research note 2.5): kappa g'' = sigma - Sigma is invariant under
-// y -> y / sqrt(kappa), so with L and h scaled by sqrt(kappa) the discrete problem is the same
-// one: w / sqrt(kappa) is equal to round-off. And w does not depend on Gamma (the interfaces
-// only move) up to the exponentially small interaction of the interfaces (measured 2e-8 here).
+// Invariances of the width (docs/continuum.md, "Derivations"): kappa g'' = sigma - Sigma is
+// invariant under y -> y / sqrt(kappa), so with L and h scaled by sqrt(kappa) the discrete problem
+// is the same one: w / sqrt(kappa) is equal to round-off. And w does not depend on Gamma (the
+// interfaces only move) up to the exponentially small interaction of the interfaces (measured 2e-8
+// here).
 TEST(SteadyBump, WidthScalesAsSqrtKappaAndIgnoresTheRate) {
   auto solve = [](double kappa, double height, double rate) {
     SteadyProblem p;

@@ -255,7 +255,7 @@ TEST(GsdWriter, FileFollowsTheGsdLayoutWithTwoDimensionsAndTiltAsAFraction) {
 }
 
 TEST(LammpsDump, ReadsADumpWrittenByLammpsItself) {
-  // fixtures/lammps_shear.dump: in.shear of /work/shared/anchors/lammps (N = 400) with
+  // fixtures/lammps_shear.dump: bench/lammps/in.shear (N = 400) with
   // write_dump ... id type x y vx vy radius; see fixtures/README.md.
   const auto frames = readLammpsDump(std::string(RHEOBAND_OBS_FIXTURES) + "/lammps_shear.dump");
   ASSERT_EQ(frames.size(), 1u);
