@@ -1,4 +1,4 @@
-// Hard cases of the steady solver (issue 3): a regularized yield stress, an under-resolved
+// Hard cases of the steady solver: a regularized yield stress, an under-resolved
 // interface, rates near the binodal, a very deep minimum.
 #include <gtest/gtest.h>
 

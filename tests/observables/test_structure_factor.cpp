@@ -264,7 +264,7 @@ TEST(StructureFactor, FftMatchesTheDirectSumBelowOnePerMilleAndConvergesWithTheG
   RecordProperty("error_oversampling_2.0", std::to_string(e20));
   RecordProperty("error_oversampling_3.0", std::to_string(e30));
   RecordProperty("error_cic_no_interlace_1.5", std::to_string(cic));
-  EXPECT_LT(e15, 1e-3);  // the default grid meets the bound
+  EXPECT_LT(e15, 1e-3);  // the default grid is within 1e-3 of the direct sum
   EXPECT_LT(e20, e10);
   EXPECT_LT(e30, e15);
   EXPECT_GT(cic, e15);   // the PCS window with interlacing is what buys the accuracy
