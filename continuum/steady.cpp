@@ -1,3 +1,4 @@
+#include "continuum/number_text.hpp"
 #include "continuum/steady.hpp"
 
 #include <algorithm>
@@ -22,12 +23,6 @@ namespace rheoband::continuum {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 // The reduced problem: unknowns x = (u_1 .. u_{M-1}), u_0 = u_M = 0.
 struct HalfPeriod {
@@ -209,22 +204,22 @@ struct Mapping {
 void validateProblem(const SteadyProblem& p) {
   if (!p.curve) throw std::invalid_argument("continuum.flow_curve is missing");
   if (!(p.height > 0.0) || !std::isfinite(p.height)) {
-    throw std::invalid_argument("scene key continuum.height = " + num(p.height) +
+    throw std::invalid_argument("scene key continuum.height = " + numberText(p.height) +
                                 " is outside the allowed range (0, inf)");
   }
   if (!(p.gradient.kappa0 > 0.0) || !std::isfinite(p.gradient.kappa0)) {
-    throw std::invalid_argument("scene key continuum.kappa = " + num(p.gradient.kappa0) +
+    throw std::invalid_argument("scene key continuum.kappa = " + numberText(p.gradient.kappa0) +
                                 " is outside the allowed range (0, inf)");
   }
   const auto [lo, hi] = p.curve->validRange();
   if (!(p.rate >= lo && p.rate <= hi)) {
-    throw std::invalid_argument("scene key continuum.rate = " + num(p.rate) +
-                                " is outside the flow curve's data range [" + num(lo) + ", " +
-                                num(hi) + "]");
+    throw std::invalid_argument("scene key continuum.rate = " + numberText(p.rate) +
+                                " is outside the flow curve's data range [" + numberText(lo) + ", " +
+                                numberText(hi) + "]");
   }
   if (!(p.gradient.kappa(p.rate) > 0.0)) {
-    throw std::invalid_argument("scene key continuum.kappa_slope = " + num(p.gradient.kappaSlope) +
-                                " makes kappa(g) <= 0 at g = " + num(p.rate) +
+    throw std::invalid_argument("scene key continuum.kappa_slope = " + numberText(p.gradient.kappaSlope) +
+                                " makes kappa(g) <= 0 at g = " + numberText(p.rate) +
                                 "; kappa(g) = kappa (1 + kappa_slope g) must stay positive");
   }
 }
@@ -245,14 +240,14 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   for (double g : {binodal->rateLow, binodal->rateHigh}) {
     if (!(p.gradient.kappa(g) > 0.0)) {
       throw std::invalid_argument("scene key continuum.kappa_slope = " +
-                                  num(p.gradient.kappaSlope) + " makes kappa(g) <= 0 at g = " +
-                                  num(g) + " inside the banding range");
+                                  numberText(p.gradient.kappaSlope) + " makes kappa(g) <= 0 at g = " +
+                                  numberText(g) + " inside the banding range");
     }
   }
   if (!(p.rate > binodal->rateLow && p.rate < binodal->rateHigh)) {
-    auto r = homogeneous(p, "no banding: the rate " + num(p.rate) +
-                                " is outside the binodal (" + num(binodal->rateLow) + ", " +
-                                num(binodal->rateHigh) + "); the flow is homogeneous");
+    auto r = homogeneous(p, "no banding: the rate " + numberText(p.rate) +
+                                " is outside the binodal (" + numberText(binodal->rateLow) + ", " +
+                                numberText(binodal->rateHigh) + "); the flow is homogeneous");
     r.construction = binodal;
     r.fractionHigh = r.fractionHighLever = p.rate >= binodal->rateHigh ? 1.0 : 0.0;
     return r;
@@ -263,9 +258,9 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
     const auto [lo, hi] = p.curve->validRange();
     for (double g : {binodal->rateLow, binodal->rateHigh}) {
       if (g < lo || g > hi) {
-        rangeWarnings.push_back("the plateau rate " + num(g) +
-                                " lies outside the flow curve's data range [" + num(lo) + ", " +
-                                num(hi) + "]: the prediction extrapolates the fit");
+        rangeWarnings.push_back("the plateau rate " + numberText(g) +
+                                " lies outside the flow curve's data range [" + numberText(lo) + ", " +
+                                numberText(hi) + "]: the prediction extrapolates the fit");
       }
     }
   }
@@ -494,7 +489,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   r.converged = r.residual <= 10.0 * ftol;
   if (!r.converged) {
     r.message = "Newton (KINSOL flag " + std::to_string(flag) + ") did not converge: residual " +
-                num(r.residual) + " after " + std::to_string(iters) + " iterations";
+                numberText(r.residual) + " after " + std::to_string(iters) + " iterations";
   }
 
   const HalfProfile a = analyzeHalfPeriodMapped(r);
@@ -512,7 +507,7 @@ SteadyResult solveSteady(const SteadyProblem& p, const SteadyOptions& opt,
   if (!r.banded) r.fractionHigh = r.fractionHighLever = p.rate >= 0.5 * (binodal->rateLow + binodal->rateHigh) ? 1.0 : 0.0;
   r.cellsPerWidth = (r.banded ? r.interfaceWidth : w0) / hMin;
   if (r.cellsPerWidth < 4.0) {
-    r.warnings.push_back("the interface is only " + num(r.cellsPerWidth) +
+    r.warnings.push_back("the interface is only " + numberText(r.cellsPerWidth) +
                          " cells wide (w/h < 4): the answer is grid dependent; refine "
                          "continuum.cells");
   }
@@ -601,8 +596,8 @@ std::vector<SteadyResult> solveSteadySweep(const SteadyProblem& problem,
           cur.message = "banded state reached by continuation in the rate";
           r = cur;
         } else {
-          r.message = "the banded branch ended between rate " + num(cur.rate) + " and " +
-                      num(p.rate) + " (continuation failed; " + r.message + ")";
+          r.message = "the banded branch ended between rate " + numberText(cur.rate) + " and " +
+                      numberText(p.rate) + " (continuation failed; " + r.message + ")";
         }
       }
       if (r.banded) last = r;

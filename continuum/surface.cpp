@@ -1,3 +1,4 @@
+#include "continuum/number_text.hpp"
 #include "continuum/surface.hpp"
 
 #include <algorithm>
@@ -14,12 +15,6 @@ namespace rheoband::continuum {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 void checkAxis(const std::vector<double>& x, const std::string& where, const std::string& name,
                double lowest) {
@@ -30,13 +25,13 @@ void checkAxis(const std::vector<double>& x, const std::string& where, const std
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || x[i] < lowest) {
       throw std::invalid_argument(where + ": " + name + "[" + std::to_string(i) + "] = " +
-                                  num(x[i]) + " is outside the allowed range [" + num(lowest) +
+                                  numberText(x[i]) + " is outside the allowed range [" + numberText(lowest) +
                                   ", inf)");
     }
     if (i > 0 && !(x[i] > x[i - 1])) {
       throw std::invalid_argument(where + ": " + name + " must be strictly increasing (" + name +
-                                  "[" + std::to_string(i) + "] = " + num(x[i]) + " after " +
-                                  num(x[i - 1]) + ")");
+                                  "[" + std::to_string(i) + "] = " + numberText(x[i]) + " after " +
+                                  numberText(x[i - 1]) + ")");
     }
   }
 }
@@ -59,7 +54,7 @@ void checkTable(const std::vector<std::vector<double>>& t, std::size_t m, std::s
       const double v = t[i][j];
       if (!std::isfinite(v) || (sem && v < 0.0)) {
         throw std::invalid_argument(where + ": " + name + "[" + std::to_string(i) + "][" +
-                                    std::to_string(j) + "] = " + num(v) + " is not " +
+                                    std::to_string(j) + "] = " + numberText(v) + " is not " +
                                     (sem ? "a finite value >= 0" : "finite"));
       }
     }

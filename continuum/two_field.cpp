@@ -1,4 +1,5 @@
 // The constant-pressure curve, the semi-analytic selection (kappa_phi = 0) and its bootstrap.
+#include "continuum/number_text.hpp"
 #include "continuum/two_field.hpp"
 
 #include <algorithm>
@@ -14,13 +15,6 @@ namespace rheoband::continuum {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(8);
-  s << v;
-  return s.str();
-}
 
 double lowestAdmittedRate(const FlowSurface& s) {
   // With the regularization the stress vanishes at rest, so a slow band may sit at gdot ~ 0.
@@ -275,14 +269,14 @@ TwoFieldSelection selectConstantPressure(std::shared_ptr<const FlowSurface> surf
     for (const BandState* b : {&sel.slow, &sel.fast}) {
       const std::string which = b == &sel.slow ? "slow" : "fast";
       if (b->phi < phi0 || b->phi > phi1) {
-        sel.warnings.push_back("the " + which + " band's density " + num(b->phi) +
-                               " lies outside the surface's phi range [" + num(phi0) + ", " +
-                               num(phi1) + "]: the prediction extrapolates the surface");
+        sel.warnings.push_back("the " + which + " band's density " + numberText(b->phi) +
+                               " lies outside the surface's phi range [" + numberText(phi0) + ", " +
+                               numberText(phi1) + "]: the prediction extrapolates the surface");
       }
       if (b->rate < rate0 || b->rate > rate1) {
-        sel.warnings.push_back("the " + which + " band's rate " + num(b->rate) +
-                               " lies outside the surface's rate range [" + num(rate0) + ", " +
-                               num(rate1) + "]: the prediction extrapolates the surface");
+        sel.warnings.push_back("the " + which + " band's rate " + numberText(b->rate) +
+                               " lies outside the surface's rate range [" + numberText(rate0) + ", " +
+                               numberText(rate1) + "]: the prediction extrapolates the surface");
       }
     }
     return sel;
@@ -292,8 +286,8 @@ TwoFieldSelection selectConstantPressure(std::shared_ptr<const FlowSurface> surf
   sel.fractionHigh = pair && rate >= pair->rateHigh ? 1.0 : 0.0;
   if (!(flat.pressure.dPhi > 0.0)) {
     sel.admissible = false;
-    sel.inadmissible = "the homogeneous flow has dP/dphi = " + num(flat.pressure.dPhi) +
-                       " <= 0 at rate " + num(rate) + ", phi " + num(phiMean) +
+    sel.inadmissible = "the homogeneous flow has dP/dphi = " + numberText(flat.pressure.dPhi) +
+                       " <= 0 at rate " + numberText(rate) + ", phi " + numberText(phiMean) +
                        " (cavitation or cracking) and no banded state with dP/dphi > 0 exists";
     sel.message = "no admissible state: " + sel.inadmissible;
   } else if (nonMonotonic) {

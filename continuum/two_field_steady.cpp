@@ -22,6 +22,7 @@
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
+#include "continuum/number_text.hpp"
 #include "continuum/profile_analysis.hpp"
 #include "continuum/sundials_context.hpp"
 #include "continuum/two_field.hpp"
@@ -30,12 +31,6 @@ namespace rheoband::continuum {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 // Value at the mirror wall of an even function sampled at h/2, 3h/2, 5h/2 (fourth order).
 double wallValue(double v1, double v2, double v3) {
@@ -120,27 +115,27 @@ TwoFieldResult flatResult(const TwoFieldProblem& p, const TwoFieldSelection& sel
 void validateTwoField(const TwoFieldProblem& p) {
   if (!p.surface) throw std::invalid_argument("continuum.flow_curve: the surface is missing");
   if (!(p.height > 0.0) || !std::isfinite(p.height)) {
-    throw std::invalid_argument("scene key continuum.height = " + num(p.height) +
+    throw std::invalid_argument("scene key continuum.height = " + numberText(p.height) +
                                 " is outside the allowed range (0, inf)");
   }
   if (!(p.kappa > 0.0) || !std::isfinite(p.kappa)) {
-    throw std::invalid_argument("scene key continuum.kappa = " + num(p.kappa) +
+    throw std::invalid_argument("scene key continuum.kappa = " + numberText(p.kappa) +
                                 " is outside the allowed range (0, inf)");
   }
   if (!(p.kappaPhi >= 0.0) || !std::isfinite(p.kappaPhi)) {
-    throw std::invalid_argument("scene key continuum.kappa_phi = " + num(p.kappaPhi) +
+    throw std::invalid_argument("scene key continuum.kappa_phi = " + numberText(p.kappaPhi) +
                                 " is outside the allowed range [0, inf)");
   }
   const auto [phiLo, phiHi] = p.surface->phiRange();
   if (!(p.phiMean >= phiLo && p.phiMean <= phiHi)) {
-    throw std::invalid_argument("scene key continuum.phi = " + num(p.phiMean) +
-                                " is outside the surface's phi range [" + num(phiLo) + ", " +
-                                num(phiHi) + "]");
+    throw std::invalid_argument("scene key continuum.phi = " + numberText(p.phiMean) +
+                                " is outside the surface's phi range [" + numberText(phiLo) + ", " +
+                                numberText(phiHi) + "]");
   }
   const double rateHi = p.surface->rateRange().second;
   if (!(p.rate >= 0.0 && p.rate <= rateHi)) {
-    throw std::invalid_argument("scene key continuum.rate = " + num(p.rate) +
-                                " is outside the surface's rate range [0, " + num(rateHi) + "]");
+    throw std::invalid_argument("scene key continuum.rate = " + numberText(p.rate) +
+                                " is outside the surface's rate range [0, " + numberText(rateHi) + "]");
   }
 }
 
@@ -331,7 +326,7 @@ TwoFieldResult solveTwoField(const TwoFieldProblem& p, const TwoFieldOptions& op
   r.cellsPerWidth = (r.banded ? a.width : w0) / h;
   if (!r.converged) {
     r.message = "Newton (KINSOL flag " + std::to_string(flag) + ") did not converge: residual " +
-                num(r.residual) + " after " + std::to_string(iters) + " iterations";
+                numberText(r.residual) + " after " + std::to_string(iters) + " iterations";
   } else if (!r.banded) {
     r.message = "no banding: Newton converged to the homogeneous state (box too small for an "
                 "interface pair)";
@@ -339,7 +334,7 @@ TwoFieldResult solveTwoField(const TwoFieldProblem& p, const TwoFieldOptions& op
     r.message = "banded";
   }
   if (r.cellsPerWidth < 4.0) {
-    r.warnings.push_back("the interface is only " + num(r.cellsPerWidth) +
+    r.warnings.push_back("the interface is only " + numberText(r.cellsPerWidth) +
                          " cells wide (w/h < 4): the answer is grid dependent; refine "
                          "continuum.cells");
   }

@@ -10,6 +10,7 @@
 #include "particle/initial_state.hpp"
 #include "particle/shear_run.hpp"
 #include "particle/simd_path.hpp"
+#include "tests/particle/simd_path_test.hpp"
 #include "particle/simulation.hpp"
 #include "particle/threads.hpp"
 
@@ -53,16 +54,7 @@ void expectIdentical(const ShearRunResult& a, const ShearRunResult& b) {
   }
 }
 
-class Reproducibility : public testing::TestWithParam<SimdPath> {
- protected:
-  void SetUp() override {
-    if (!cpuRunsSimdPath(GetParam())) {
-      GTEST_SKIP() << "this CPU lacks the " << simdPathName(GetParam()) << " path";
-    }
-    setEngineSimdPath(GetParam());
-  }
-  void TearDown() override { setEngineSimdPath(availableSimdPaths().back()); }
-};
+using Reproducibility = OnSimdPathTest;
 
 }  // namespace
 
@@ -171,8 +163,4 @@ TEST_P(Reproducibility, AdvanceGivesTheBitsOfSingleSteps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryPath, Reproducibility,
-                         testing::Values(SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512),
-                         [](const testing::TestParamInfo<SimdPath>& param) {
-                           return std::string(simdPathName(param.param));
-                         });
+RHEOBAND_ON_EVERY_SIMD_PATH(Reproducibility);

@@ -17,25 +17,13 @@
 #include "particle/neighbor_list.hpp"
 #include "particle/pair_forces.hpp"
 #include "particle/simd_path.hpp"
+#include "tests/particle/simd_path_test.hpp"
 
 using namespace rheoband::particle;
 
 namespace {
 
-// A test of one SIMD path: skipped where the CPU lacks it; the engine runs it while the test does.
-class OnSimdPath : public testing::TestWithParam<SimdPath> {
- protected:
-  void SetUp() override {
-    if (!cpuRunsSimdPath(GetParam())) {
-      GTEST_SKIP() << "this CPU lacks the " << simdPathName(GetParam()) << " path";
-    }
-    setEngineSimdPath(GetParam());
-  }
-  void TearDown() override { setEngineSimdPath(availableSimdPaths().back()); }
-};
-std::string pathName(const testing::TestParamInfo<SimdPath>& info) {
-  return simdPathName(info.param);
-}
+using OnSimdPath = OnSimdPathTest;
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
@@ -299,6 +287,4 @@ TEST_P(OnSimdPath, ListBuildGivesTheScalarPathsPairs) {
   EXPECT_EQ(scalar, here);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryPath, OnSimdPath,
-                         testing::Values(SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512),
-                         pathName);
+RHEOBAND_ON_EVERY_SIMD_PATH(OnSimdPath);
