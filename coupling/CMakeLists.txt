@@ -8,6 +8,7 @@ add_library(rheoband_coupling
   flowcurve.cpp
   hdf5_output.cpp
   summary.cpp
+  output_folder.cpp
 )
 # The default scenes are the example files, compiled in (one source; coupling/default_scenes.hpp).
 file(READ ${PROJECT_SOURCE_DIR}/examples/shear_default.toml RHEOBAND_SHEAR_DEFAULT_SCENE)

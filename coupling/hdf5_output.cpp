@@ -1,7 +1,13 @@
 #include "coupling/hdf5_output.hpp"
 
+#include <cerrno>
+#include <exception>
 #include <filesystem>
 #include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "particle/durable_file.hpp"
 
 namespace rheoband::coupling {
 
@@ -16,9 +22,10 @@ void writeDoubles(hid_t location, const std::string& name, int rank, const hsize
     H5Sclose(space);
     throw std::runtime_error("cannot create HDF5 dataset " + name);
   }
-  if (count > 0) H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Dclose(set);
+  const bool written = count == 0 || H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  const bool closed = H5Dclose(set) >= 0;
   H5Sclose(space);
+  if (!written || !closed) throw std::runtime_error("cannot write HDF5 dataset " + name);
 }
 }  // namespace
 
@@ -38,17 +45,45 @@ void writeDataset2d(hid_t location, const std::string& name, const std::vector<s
   writeDoubles(location, name, 2, dims, flat.data(), flat.size());
 }
 
-Hdf5File::Hdf5File(std::string path)
-    : path_(std::move(path)),
-      file_(H5Fcreate((path_ + ".tmp").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)) {
-  if (file_ < 0) throw std::runtime_error("cannot create " + path_ + ".tmp");
+namespace {
+hid_t createInMemory(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl < 0 || H5Pset_fapl_core(fapl, 1 << 20, 0) < 0) {
+    if (fapl >= 0) H5Pclose(fapl);
+    throw std::runtime_error(fmt::format("cannot write '{}': HDF5 refused the in-memory driver", path));
+  }
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (file < 0) throw std::runtime_error(fmt::format("cannot write '{}': HDF5 could not create it", path));
+  return file;
 }
+}  // namespace
 
-Hdf5File::~Hdf5File() {
-  for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(*it);
-  H5Fclose(file_);
-  std::error_code ignored;
-  std::filesystem::rename(path_ + ".tmp", path_, ignored);
+// Built in memory and written by replaceFileSynced: HDF5 never meets a full disk (whose failed
+// close leaves a file id open that the library flushes again in its exit handler, a segfault).
+Hdf5File::Hdf5File(std::string path)
+    : path_(std::move(path)), file_(createInMemory(path_)), unwinding_(std::uncaught_exceptions()) {}
+
+Hdf5File::~Hdf5File() noexcept(false) {
+  bool ok = true;
+  for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) ok = H5Gclose(*it) >= 0 && ok;
+  std::string image;
+  if (ok && H5Fflush(file_, H5F_SCOPE_LOCAL) >= 0) {
+    const ssize_t size = H5Fget_file_image(file_, nullptr, 0);
+    if (size >= 0) {
+      image.resize(static_cast<std::size_t>(size));
+      ok = H5Fget_file_image(file_, image.data(), image.size()) == size;
+    } else {
+      ok = false;
+    }
+  } else {
+    ok = false;
+  }
+  ok = H5Fclose(file_) >= 0 && ok;
+  if (std::uncaught_exceptions() > unwinding_) return;  // a failed write: no file at all
+  if (!ok) throw std::runtime_error(fmt::format("cannot write '{}': HDF5 could not complete the file", path_));
+  particle::replaceFileSynced(path_, image);
 }
 
 hid_t Hdf5File::group(const std::string& name) {

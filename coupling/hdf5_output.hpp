@@ -1,6 +1,7 @@
 #pragma once
 // Small HDF5 helpers for the coupling's result files (tables and profiles; the particle engine
-// writes its own H5MD files). A file is written to NAME.tmp and renamed when closed.
+// writes its own H5MD files). A file is built in memory and, when closed, written to NAME.tmp,
+// synced and renamed.
 #include <string>
 #include <vector>
 
@@ -15,8 +16,11 @@ void writeDataset2d(hid_t location, const std::string& name, const std::vector<s
 
 class Hdf5File {
  public:
-  explicit Hdf5File(std::string path);  // creates path.tmp
-  ~Hdf5File();                          // closes; renames to path unless the write failed
+  explicit Hdf5File(std::string path);
+  // Closes every group and the file; unless an exception is unwinding, writes path.tmp, syncs it
+  // and renames it to path, throwing (one line naming the path and the reason) on failure. On
+  // the error path nothing is written.
+  ~Hdf5File() noexcept(false);
   Hdf5File(const Hdf5File&) = delete;
   Hdf5File& operator=(const Hdf5File&) = delete;
   hid_t id() const { return file_; }
@@ -26,6 +30,7 @@ class Hdf5File {
   std::string path_;
   hid_t file_;
   std::vector<hid_t> groups_;
+  int unwinding_;  // uncaught exceptions at construction
 };
 
 }  // namespace rheoband::coupling

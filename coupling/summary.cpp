@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "particle/durable_file.hpp"
+
 namespace rheoband::coupling {
 
 Json meanSem(double mean, double sem) {
@@ -36,15 +38,14 @@ Json combineSeeds(const std::vector<Json>& values) {
 }
 
 void writeJsonFile(const std::string& dir, const Json& content, const std::string& name) {
-  std::filesystem::create_directories(dir);
-  const auto path = std::filesystem::path(dir) / name;
-  const auto tmp = std::filesystem::path(dir) / (name + ".tmp");
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-    out << content.dump(2) << '\n';
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec)) {
+    throw std::invalid_argument(
+        fmt::format("--out '{}' is not a folder (a file of that name exists): choose a folder", dir));
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot create folder '{}': {}", dir, ec.message()));
+  particle::replaceFileSynced((std::filesystem::path(dir) / name).string(), content.dump(2) + "\n");
 }
 
 Json readJsonFile(const std::string& path) {

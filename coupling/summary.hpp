@@ -18,8 +18,8 @@ Json meanSem(double mean, double sem);
 // run has no seed-to-seed error. Values without a mean are left out; none at all gives nulls.
 Json combineSeeds(const std::vector<Json>& values);
 
-// Creates DIR if needed and writes DIR/NAME through a temporary file and a rename, so a reader
-// never sees half a file.
+// Creates DIR if needed and writes DIR/NAME through a temporary file, synced and renamed, so a
+// reader never sees half a file. A write error is one line naming the path and the reason.
 void writeJsonFile(const std::string& dir, const Json& content,
                    const std::string& name = "summary.json");
 Json readJsonFile(const std::string& path);  // clear one-line error when missing or corrupt

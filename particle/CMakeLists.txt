@@ -7,6 +7,8 @@ add_library(rheoband_particle
   block_average.cpp
   h5md_writer.cpp
   checkpoint.cpp
+  durable_file.cpp
+  interrupt.cpp
   shear_run.cpp
   progress.cpp
   thread_team.cpp

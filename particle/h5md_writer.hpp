@@ -4,7 +4,10 @@
 // (offset, direction, normal, as ESPResSo writes), /observables/<name>/{step,time,value}, and
 // /parameters/scene (the resolved scene text). Files are written whole to a temporary name and
 // renamed, so a reader never sees a broken file.
+#include <functional>
 #include <string>
+
+#include <hdf5.h>
 
 #include "particle/box.hpp"
 #include "particle/state.hpp"
@@ -22,7 +25,14 @@ struct H5mdContent {
   std::string scene;
 };
 
+// Throws std::runtime_error (one line naming the path and the reason) when the file cannot be
+// written; no file, temporary or not, is left behind then.
 void writeH5md(const std::string& path, const H5mdContent& content);
+
+// The bytes of an HDF5 file that `write` fills (given the file id), built in memory. Every HDF5
+// call is checked; a failure throws std::runtime_error. For writers that put the bytes on disk
+// with replaceFileSynced (durable_file.hpp).
+std::string h5fileImage(const std::function<void(hid_t)>& write);
 
 // Reads one observable time series back (used by tests and the coupling).
 std::vector<double> readH5mdObservable(const std::string& path, const std::string& name);

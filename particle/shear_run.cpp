@@ -12,6 +12,7 @@
 #include "particle/checkpoint.hpp"
 #include "particle/h5md_writer.hpp"
 #include "particle/initial_state.hpp"
+#include "particle/interrupt.hpp"
 #include "particle/progress.hpp"
 
 namespace rheoband::particle {
@@ -132,8 +133,28 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
           "checkpoint '{}' belongs to a different scene: use another --out or --fresh",
           options.checkpointPath));
     }
+    // the file is intact and consistent (readCheckpoint); does it fit this run?
+    auto unfit = [&](const std::string& why) {
+      return std::invalid_argument(fmt::format(
+          "checkpoint '{}' does not fit this scene ({}): delete it or rerun with --fresh",
+          options.checkpointPath, why));
+    };
     if (std::sscanf(c.stage.c_str(), "stage=%zu start=%lld", &stageIndex, &stageStart) != 2) {
-      throw std::invalid_argument(fmt::format("checkpoint '{}' has no stage", options.checkpointPath));
+      throw unfit("it has no stage");
+    }
+    if (stageIndex >= options.stages.size() || stageStart < 0 || stageStart > c.step) {
+      throw unfit(fmt::format("stage {} starting at step {}", stageIndex, stageStart));
+    }
+    if (c.state.size() != static_cast<std::size_t>(system.n)) {
+      throw unfit(fmt::format("{} particles where system.n = {}", c.state.size(), system.n));
+    }
+    if (c.series.names != thermoNames()) throw unfit("other sampled series");
+    const double box = boxLength(system);
+    for (std::size_t i = 0; i < c.state.size(); ++i) {
+      if (std::abs(c.state.x[i] - 0.5 * box) > box || std::abs(c.state.y[i] - 0.5 * box) > box) {
+        throw unfit(fmt::format("particle {} at ({}, {}) is outside the box of side {}",
+                                c.state.id[i], c.state.x[i], c.state.y[i], box));
+      }
     }
     initial = std::move(c.state);
     strain = c.strain;
@@ -222,13 +243,21 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
             std::chrono::duration<double>(Clock::now() - lastCheckpoint).count() >
                 options.checkpointSeconds;
         if (due && !options.checkpointPath.empty()) checkpoint(stageIndex, stageStart);
+        if (const int signal = interruptSignal(); signal != 0) {  // SIGINT or SIGTERM
+          checkpoint(stageIndex, stageStart);
+          throw Interrupted(signal, sim.stepCount());
+        }
         if (options.stopAfterSteps > 0 && sim.stepCount() - stepsAtStart >= options.stopAfterSteps) {
           result.stopped = true;
           return result;
         }
       }
-    } catch (const BlowUp&) {
-      writeFiles(true);
+    } catch (const BlowUp& e) {
+      try {
+        writeFiles(true);
+      } catch (const std::exception& w) {  // the blow-up is the news; the failed write a footnote
+        throw std::runtime_error(fmt::format("{}; {}", e.what(), w.what()));
+      }
       throw;
     }
     progress.finish();

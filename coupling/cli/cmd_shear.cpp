@@ -2,14 +2,19 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 #include <omp.h>
 
 #include "coupling/cli/common.hpp"
 #include "coupling/default_scenes.hpp"
+#include "coupling/output_folder.hpp"
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
+#include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
 #ifdef RHEOBAND_HAVE_ANALYZE
 #include "particle/observables/non_affine_dynamics.hpp"
@@ -29,12 +34,14 @@ void runShearCommand(const ShearCommand& cmd) {
   const coupling::Scene scene = loadScene(cmd.common, coupling::kShearDefaultScene);
   const coupling::ParticleScene ps = coupling::readParticleScene(scene, false);
   if (ps.integrator.threads > 0) omp_set_num_threads(ps.integrator.threads);
-  const std::filesystem::path out(cmd.common.out);
-  std::filesystem::create_directories(out);
+  // summary.json last: it marks a complete result
+  coupling::OutputFolder folder(cmd.common.out, {"shear.h5", "checkpoint.bin", "summary.json"},
+                                {cmd.common.scene});
+  particle::installInterruptHandlers();
   particle::ShearRunOptions options = coupling::shearOptions(ps, ps.rates.front());
   options.scene = scene.toToml();
-  options.h5mdPath = (out / "shear.h5").string();
-  options.checkpointPath = (out / "checkpoint.bin").string();
+  options.h5mdPath = folder.partial("shear.h5");  // renamed to shear.h5 when the run is complete
+  options.checkpointPath = folder.path("checkpoint.bin");
   if (cmd.fresh) std::filesystem::remove(options.checkpointPath);
   coupling::Json summary;
   summary["command"] = "shear";
@@ -95,11 +102,20 @@ void runShearCommand(const ShearCommand& cmd) {
     summary["blowup_step"] = e.step;
     summary["blowup_particle"] = e.particleId;
     summary["scene"] = scene.toToml();
-    coupling::writeJsonFile(out.string(), summary);
-    throw;
+    try {
+      folder.writeJson("summary.json", summary);
+    } catch (const std::exception& w) {
+      throw std::runtime_error(fmt::format("{}; {}; {}", e.what(), w.what(), folder.partialNote()));
+    }
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
+  } catch (const particle::Interrupted&) {
+    throw;  // the checkpoint is written: the rerun resumes
+  } catch (const std::runtime_error& e) {  // a failed write (disk full, permissions)
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
   }
   summary["scene"] = scene.toToml();
-  coupling::writeJsonFile(out.string(), summary);
+  folder.writeJson("summary.json", summary);
+  folder.commit();
   std::printf("%s\n", summary.dump(2).c_str());
 }
 

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
+#include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
 
 namespace rheoband::cli {
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "rheoband: error: %s\n", e.what());
     return 2;
+  } catch (const rheoband::particle::Interrupted& e) {  // checkpoint written: exit 128 + signal
+    std::fprintf(stderr, "rheoband: %s\n", e.what());
+    return 128 + e.signal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
     return 3;
