@@ -211,7 +211,8 @@ Checkpoint readCheckpoint(const std::string& path) {
   }
   if (file.size() < kHeader || std::memcmp(file.data(), kMagic, sizeof(kMagic)) != 0) {
     throw std::invalid_argument(fmt::format(
-        "'{}' is not a rheoband checkpoint: delete it or rerun with --fresh to start over", path));
+        "checkpoint '{}' is not a rheoband checkpoint file: delete it or rerun with --fresh to start "
+        "over", path));
   }
   std::uint32_t version = 0;
   std::uint64_t size = 0, sceneHash = 0, checksum = 0;

@@ -5,3 +5,4 @@ add_rheoband_test(test_particle_neighbor_list SOURCES test_neighbor_list.cpp LIB
 add_rheoband_test(test_particle_reproducibility SOURCES test_reproducibility.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_simd_paths SOURCES test_simd_paths.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_thread_team SOURCES test_thread_team.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_checkpoint SOURCES test_checkpoint.cpp LIBS rheoband_particle)
