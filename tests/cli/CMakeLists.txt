@@ -11,3 +11,5 @@ add_test(NAME cli_simd_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_paths
 set_tests_properties(cli_simd_paths PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME cli_output_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_folder.sh $<TARGET_FILE:rheoband>)
 set_tests_properties(cli_output_folder PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME cli_signals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signals.sh $<TARGET_FILE:rheoband>)
+set_tests_properties(cli_signals PROPERTIES LABELS unit TIMEOUT 300)
