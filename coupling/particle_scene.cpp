@@ -20,10 +20,11 @@ ParticleScene readParticleScene(const Scene& scene, bool ratesAllowed) {
   auto& in = ps.integrator;
   in.dt = scene.real("integrator.dt", 0.02, above(0.0));
   const double limit = particle::timeStepLimit(sys);
-  if (in.dt > limit) {
+  if (in.dt > limit || in.dt < 1e-6) {
     throw std::invalid_argument(fmt::format(
-        "scene key integrator.dt = {} is outside the allowed range (0, {:.4g}] (stability limit "
-        "of the contact stiffness with damping b = {})",
+        "scene key integrator.dt = {} is outside the allowed range [1e-06, {:.4g}] (above: the "
+        "stability limit of the contact stiffness with damping b = {}; below: steps too small "
+        "to advance the state)",
         in.dt, limit, sys.damping));
   }
   in.skin = scene.real("integrator.skin", 0.3, halfOpen(0.0, 5.0));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -42,6 +43,18 @@ void flattenKeys(const toml::table& table, const std::string& prefix,
   }
 }
 
+// Copies every key of `from` into `into`, descending into tables both have.
+void mergeTable(toml::table& into, const toml::table& from) {
+  for (const auto& [k, v] : from) {
+    auto* existing = into.get(k);
+    if (v.is_table() && existing != nullptr && existing->is_table()) {
+      mergeTable(*existing->as_table(), *v.as_table());
+    } else {
+      into.insert_or_assign(k, v);
+    }
+  }
+}
+
 }  // namespace
 
 bool Range::contains(double v) const {
@@ -64,6 +77,10 @@ Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range halfOpen(double lo, double hi) { return {lo, hi, true, false}; }
 
 Scene Scene::fromFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    fail(fmt::format("scene file '{}' is a folder: give a TOML file", path));
+  }
   std::ifstream in(path);
   if (!in) fail(fmt::format("scene file '{}' cannot be read (missing or not readable)", path));
   std::stringstream buffer;
@@ -104,7 +121,17 @@ void Scene::set(const std::string& assignment) {
     const std::string part(rest.substr(0, dot));
     if (part.empty()) fail(fmt::format("--set key '{}' has an empty component", key));
     if (dot == std::string_view::npos) {
-      target->insert_or_assign(part, *parsed.get("v"));
+      const toml::node& v = *parsed.get("v");
+      auto* existing = target->get(part);
+      if (v.is_table() && existing != nullptr) {
+        // an inline table merges key by key: --set 'system={n=100}' keeps phi, u, ...
+        if (!existing->is_table()) {
+          fail(fmt::format("--set '{}': {} is not a table, so a table cannot be merged into it", assignment, key));
+        }
+        mergeTable(*existing->as_table(), *v.as_table());
+      } else {
+        target->insert_or_assign(part, v);
+      }
       break;
     }
     auto* next = target->get(part);

@@ -21,6 +21,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kMaxParticleSteps = 1e12;  // about 6 CPU hours at 20 ns per particle-step
+
 long long stepsFor(double strain, double rate, double dt) {
   return static_cast<long long>(std::llround(strain / (rate * dt)));
 }
@@ -115,6 +117,37 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
     if (!(st.rate > 0)) {
       throw std::invalid_argument(fmt::format("shear.rate = {} must be > 0", st.rate));
     }
+  }
+  // Refused up front: a stage of no steps, too few samples for the block analysis, or a run
+  // beyond any budget (the step counts are computed in doubles: llround overflows first).
+  double particleSteps = 0.0;
+  for (const auto& st : options.stages) {
+    const double transient = st.transientStrain / (st.rate * integrator.dt);
+    const double measure = st.measureStrain / (st.rate * integrator.dt);
+    if (!(measure >= 1.0)) {
+      throw std::invalid_argument(fmt::format(
+          "shear.measure_strain = {} at shear.rate = {} and integrator.dt = {} is {:.3g} steps: "
+          "at least one step is needed",
+          st.measureStrain, st.rate, integrator.dt, measure));
+    }
+    particleSteps += (transient + measure) * static_cast<double>(system.n);
+    const double every = options.sampleEvery > 0 ? static_cast<double>(options.sampleEvery)
+                                                 : std::max(1.0, std::floor(measure / 2000));
+    const double samples = std::floor(measure / every);
+    if (particleSteps <= kMaxParticleSteps && samples < 2.0 * options.blocks) {
+      throw std::invalid_argument(fmt::format(
+          "shear.measure_strain = {} gives {} samples (one every {} steps) for shear.blocks = {}: "
+          "the block analysis needs at least {}; raise shear.measure_strain or lower "
+          "shear.sample_every",
+          st.measureStrain, samples, every, options.blocks, 2 * options.blocks));
+    }
+  }
+  if (!(particleSteps <= kMaxParticleSteps)) {
+    throw std::invalid_argument(fmt::format(
+        "the run is {:.3g} particle-steps (system.n = {}, shear.rate = {}, integrator.dt = {}), "
+        "about {:.3g} CPU hours at 20 ns per particle-step; at most {:g} are allowed",
+        particleSteps, system.n, options.stages.front().rate, integrator.dt,
+        particleSteps * 20e-9 / 3600, kMaxParticleSteps));
   }
   const auto start = Clock::now();
   ShearRunResult result;

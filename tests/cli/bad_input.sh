@@ -35,6 +35,24 @@ expect "is not valid TOML" shear "$work/broken.toml"
 printf '[shear]\nrate = 1e-3\n' >"$work/one_rate.toml"
 expect "flowcurve needs scene key shear.rates" flowcurve "$work/one_rate.toml"
 expect "scene keys shear.rate and shear.rates are exclusive" flowcurve --set shear.rate=1e-3
+# no exit 0 without a result: no steps, an absurd step count, too few samples for the blocks
+expect "is 5e-05 steps: at least one step is needed" shear --set shear.measure_strain=1e-9
+expect "particle-steps (system.n = 1000, shear.rate = 1e-19, integrator.dt = 0.02)" shear --set shear.rate=1e-19
+expect "CPU hours at 20 ns per particle-step; at most 1e+12 are allowed" shear --set shear.rate=1e-17
+expect "gives 5 samples (one every 1000 steps) for shear.blocks = 10" shear --set shear.measure_strain=0.1 --set shear.sample_every=1000
+expect "integrator.dt = 1e-300 is outside the allowed range [1e-06" shear --set integrator.dt=1e-300
+expect "scene file '$work' is a folder" shear "$work"
+# an inline table merges key by key (its unknown key is caught) or is refused
+expect "system.phy is unknown" shear --set 'system={n=100, phy=1}'
+expect "shear.rate is not a table" shear --set 'shear.rate={a=1}'
+# the merge keeps the table's other keys: phi and u of the scene file stay
+printf '[system]\nn = 300\nphi = 0.75\nu = 0.0625\n[shear]\nrate = 0.01\ntransient_strain = 0.1\nmeasure_strain = 0.3\n' >"$work/merge.toml"
+if "$rheoband" shear "$work/merge.toml" --set 'system={n=100}' --set output.progress=false --out "$work/merged" >/dev/null 2>&1 &&
+   /usr/bin/python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scene"]; assert "n = 100" in s and "phi = 0.75" in s and "u = 0.0625" in s, s' "$work/merged/summary.json"; then
+  echo "ok: --set 'system={n=100}' merged key by key"
+else
+  echo "FAIL: --set 'system={n=100}' did not keep phi and u"; failures=$((failures + 1))
+fi
 [ -e "$work/out/summary.json" ] && { echo "FAIL: a rejected scene wrote a summary"; failures=$((failures + 1)); }
-echo "$((13 - failures)) passed, $failures failed"
+echo "$(grep -c '^expect ' "$0") checks, $failures failed"
 [ "$failures" -eq 0 ]
