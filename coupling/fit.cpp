@@ -558,6 +558,18 @@ ModelFit fitModel(const FlowModel& model, const std::vector<FlowPoint>& points,
   }
   if (options.scaleCovariance) cov *= fit.reducedChi2;
   fit.covariance = cov;
+  // A degenerate fit is not converged: a parameter at its bound, or a covariance of the free
+  // parameters that is not positive definite (zero, singular or not finite).
+  bool positiveDefinite = kf > 0;
+  if (positiveDefinite) {
+    MatrixXd covFree(kf, kf);
+    for (Eigen::Index a = 0; a < kf; ++a)
+      for (Eigen::Index b = 0; b < kf; ++b)
+        covFree(a, b) = cov(freeCols[static_cast<std::size_t>(a)], freeCols[static_cast<std::size_t>(b)]);
+    positiveDefinite = covFree.allFinite() && Eigen::LLT<MatrixXd>(covFree).info() == Eigen::Success;
+  }
+  const bool anyBound = std::find(fit.atBound.begin(), fit.atBound.end(), true) != fit.atBound.end();
+  fit.converged = fit.converged && positiveDefinite && !anyBound;
 
   if (withWindow) {
     double gMin = kInf;
@@ -662,6 +674,9 @@ std::vector<FlowPoint> parseFlowCurve(const Json& summary, const std::string& or
     fp.sem = finite(s["sem"], "stress_xy.sem");
     if (!(fp.rate > 0.0))
       fail(fmt::format("points[{}].rate = {} is outside the allowed range (0, inf)", i, fp.rate));
+    if (fp.stress < 0.0)
+      fail(fmt::format("points[{}].stress_xy.mean = {} is negative: the stress resists the flow, "
+                       "allowed [0, inf)", i, fp.stress));
     if (fp.sem < 0.0)
       fail(fmt::format("points[{}].stress_xy.sem = {} is outside the allowed range [0, inf)", i,
                        fp.sem));

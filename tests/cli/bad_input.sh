@@ -45,6 +45,24 @@ expect "scene file '$work' is a folder" shear "$work"
 # an inline table merges key by key (its unknown key is caught) or is refused
 expect "system.phy is unknown" shear --set 'system={n=100, phy=1}'
 expect "shear.rate is not a table" shear --set 'shear.rate={a=1}'
+# fit: negative stresses are refused; a degenerate fit (a parameter at its bound) is not converged
+mkdir -p "$work/fc_neg" "$work/fc_lin"
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+rates = [1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2]
+def write(d, f):
+    pts = [{"rate": r, "stress_xy": {"mean": f(r), "sem": 0.01 * abs(f(r))}} for r in rates]
+    json.dump({"command": "flowcurve", "points": pts}, open(sys.argv[1] + "/" + d + "/summary.json", "w"))
+write("fc_neg", lambda r: -(0.01 + 0.5 * r ** 0.5))
+write("fc_lin", lambda r: 2.0 * r)
+PY
+expect "points[0].stress_xy.mean = -0.015 is negative" fit "$work/fc_neg"
+if "$rheoband" fit "$work/fc_lin" --out "$work/fit_lin" >/dev/null 2>&1 &&
+   /usr/bin/python3 -c 'import json,sys; m=json.load(open(sys.argv[1]))["models"]; b=[x for x in m if x["at_bound"]]; assert b and not any(x["converged"] for x in b), m' "$work/fit_lin/summary.json"; then
+  echo "ok: fits with a parameter at its bound are not converged"
+else
+  echo "FAIL: a fit with a parameter at its bound is reported converged"; failures=$((failures + 1))
+fi
 # the merge keeps the table's other keys: phi and u of the scene file stay
 printf '[system]\nn = 300\nphi = 0.75\nu = 0.0625\n[shear]\nrate = 0.01\ntransient_strain = 0.1\nmeasure_strain = 0.3\n' >"$work/merge.toml"
 if "$rheoband" shear "$work/merge.toml" --set 'system={n=100}' --set output.progress=false --out "$work/merged" >/dev/null 2>&1 &&
