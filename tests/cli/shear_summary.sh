@@ -20,6 +20,12 @@ for k in ["ns_per_particle_step", "steps", "wall_seconds", "scene"]:
     assert k in s, k
 with h5py.File(d + "/shear.h5") as f:
     assert tuple(f["h5md"].attrs["version"]) == (1, 1)
+    # H5MD 1.1: box/boundary is a string array of length D, each "periodic" or "none"
+    box = f["particles/all/box"]
+    D = int(box.attrs["dimension"])
+    boundary = box.attrs["boundary"]
+    assert D == 2 and boundary.shape == (D,), boundary
+    assert [b.decode() if isinstance(b, bytes) else b for b in boundary] == ["periodic"] * D, boundary
     strain = f["observables/strain/value"][:]
     stress = f["observables/stress_xy/value"][:]
     edges = f["particles/all/box/edges/value"][:]
