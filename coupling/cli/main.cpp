@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rheoband: %s\n", e.what());
     return 128 + e.signal;
   } catch (const std::exception& e) {
+    if (const int signal = rheoband::particle::interruptSignal(); signal != 0) {  // runs in threads
+      std::fprintf(stderr, "rheoband: interrupted; rerun the same command to resume\n");
+      return 128 + signal;
+    }
     std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
     return 3;
   }
