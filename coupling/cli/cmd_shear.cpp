@@ -34,10 +34,11 @@ void runShearCommand(const ShearCommand& cmd) {
   const coupling::Scene scene = loadScene(cmd.common, coupling::kShearDefaultScene);
   const coupling::ParticleScene ps = coupling::readParticleScene(scene, false);
   if (ps.integrator.threads > 0) omp_set_num_threads(ps.integrator.threads);
+  // handlers first: once the lock file exists, a signal is a clean stop
+  particle::installInterruptHandlers();
   // summary.json last: it marks a complete result
   coupling::OutputFolder folder(cmd.common.out, {"shear.h5", "checkpoint.bin", "summary.json"},
                                 {cmd.common.scene});
-  particle::installInterruptHandlers();
   particle::ShearRunOptions options = coupling::shearOptions(ps, ps.rates.front());
   options.scene = scene.toToml();
   options.h5mdPath = folder.partial("shear.h5");  // renamed to shear.h5 when the run is complete
