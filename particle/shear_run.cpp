@@ -12,6 +12,7 @@
 #include "particle/checkpoint.hpp"
 #include "particle/h5md_writer.hpp"
 #include "particle/initial_state.hpp"
+#include "particle/interrupt.hpp"
 #include "particle/progress.hpp"
 
 namespace rheoband::particle {
@@ -19,6 +20,8 @@ namespace rheoband::particle {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr double kMaxParticleSteps = 1e12;  // about 6 CPU hours at 20 ns per particle-step
 
 long long stepsFor(double strain, double rate, double dt) {
   return static_cast<long long>(std::llround(strain / (rate * dt)));
@@ -123,6 +126,37 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
       throw std::invalid_argument(fmt::format("shear.rate = {} must be > 0", st.rate));
     }
   }
+  // Refused up front: a stage of no steps, too few samples for the block analysis, or a run
+  // beyond any budget (the step counts are computed in doubles: llround overflows first).
+  double particleSteps = 0.0;
+  for (const auto& st : options.stages) {
+    const double transient = st.transientStrain / (st.rate * integrator.dt);
+    const double measure = st.measureStrain / (st.rate * integrator.dt);
+    if (!(measure >= 1.0)) {
+      throw std::invalid_argument(fmt::format(
+          "shear.measure_strain = {} at shear.rate = {} and integrator.dt = {} is {:.3g} steps: "
+          "at least one step is needed",
+          st.measureStrain, st.rate, integrator.dt, measure));
+    }
+    particleSteps += (transient + measure) * static_cast<double>(system.n);
+    const double every = options.sampleEvery > 0 ? static_cast<double>(options.sampleEvery)
+                                                 : std::max(1.0, std::floor(measure / 2000));
+    const double samples = std::floor(measure / every);
+    if (particleSteps <= kMaxParticleSteps && samples < 2.0 * options.blocks) {
+      throw std::invalid_argument(fmt::format(
+          "shear.measure_strain = {} gives {} samples (one every {} steps) for shear.blocks = {}: "
+          "the block analysis needs at least {}; raise shear.measure_strain or lower "
+          "shear.sample_every",
+          st.measureStrain, samples, every, options.blocks, 2 * options.blocks));
+    }
+  }
+  if (!(particleSteps <= kMaxParticleSteps)) {
+    throw std::invalid_argument(fmt::format(
+        "the run is {:.3g} particle-steps (system.n = {}, shear.rate = {}, integrator.dt = {}), "
+        "about {:.3g} CPU hours at 20 ns per particle-step; at most {:g} are allowed",
+        particleSteps, system.n, options.stages.front().rate, integrator.dt,
+        particleSteps * 20e-9 / 3600, kMaxParticleSteps));
+  }
   const auto start = Clock::now();
   ShearRunResult result;
   std::size_t stageIndex = 0;
@@ -140,8 +174,28 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
           "checkpoint '{}' belongs to a different scene: use another --out or --fresh",
           options.checkpointPath));
     }
+    // the file is intact and consistent (readCheckpoint); does it fit this run?
+    auto unfit = [&](const std::string& why) {
+      return std::invalid_argument(fmt::format(
+          "checkpoint '{}' does not fit this scene ({}): delete it or rerun with --fresh",
+          options.checkpointPath, why));
+    };
     if (std::sscanf(c.stage.c_str(), "stage=%zu start=%lld", &stageIndex, &stageStart) != 2) {
-      throw std::invalid_argument(fmt::format("checkpoint '{}' has no stage", options.checkpointPath));
+      throw unfit("it has no stage");
+    }
+    if (stageIndex >= options.stages.size() || stageStart < 0 || stageStart > c.step) {
+      throw unfit(fmt::format("stage {} starting at step {}", stageIndex, stageStart));
+    }
+    if (c.state.size() != static_cast<std::size_t>(system.n)) {
+      throw unfit(fmt::format("{} particles where system.n = {}", c.state.size(), system.n));
+    }
+    if (c.series.names != thermoNames()) throw unfit("other sampled series");
+    const double box = boxLength(system);
+    for (std::size_t i = 0; i < c.state.size(); ++i) {
+      if (std::abs(c.state.x[i] - 0.5 * box) > box || std::abs(c.state.y[i] - 0.5 * box) > box) {
+        throw unfit(fmt::format("particle {} at ({}, {}) is outside the box of side {}",
+                                c.state.id[i], c.state.x[i], c.state.y[i], box));
+      }
     }
     initial = std::move(c.state);
     strain = c.strain;
@@ -232,13 +286,21 @@ ShearRunResult runShear(const SystemParams& system, const IntegratorParams& inte
             std::chrono::duration<double>(Clock::now() - lastCheckpoint).count() >
                 options.checkpointSeconds;
         if (due && !options.checkpointPath.empty()) checkpoint(stageIndex, stageStart);
+        if (const int signal = interruptSignal(); signal != 0) {  // SIGINT or SIGTERM
+          checkpoint(stageIndex, stageStart);
+          throw Interrupted(signal, sim.stepCount());
+        }
         if (options.stopAfterSteps > 0 && sim.stepCount() - stepsAtStart >= options.stopAfterSteps) {
           result.stopped = true;
           return result;
         }
       }
-    } catch (const BlowUp&) {
-      writeFiles(true);
+    } catch (const BlowUp& e) {
+      try {
+        writeFiles(true);
+      } catch (const std::exception& w) {  // the blow-up is the news; the failed write a footnote
+        throw std::runtime_error(fmt::format("{}; {}", e.what(), w.what()));
+      }
       throw;
     }
     progress.finish();

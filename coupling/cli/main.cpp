@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
+#include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
 
 namespace rheoband::cli {
@@ -58,7 +59,14 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "rheoband: error: %s\n", e.what());
     return 2;
+  } catch (const rheoband::particle::Interrupted& e) {  // checkpoint written: exit 128 + signal
+    std::fprintf(stderr, "rheoband: %s\n", e.what());
+    return 128 + e.signal;
   } catch (const std::exception& e) {
+    if (const int signal = rheoband::particle::interruptSignal(); signal != 0) {  // runs in threads
+      std::fprintf(stderr, "rheoband: interrupted; rerun the same command to resume\n");
+      return 128 + signal;
+    }
     std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
     return 3;
   }

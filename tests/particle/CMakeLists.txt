@@ -6,3 +6,4 @@ add_rheoband_test(test_particle_reproducibility SOURCES test_reproducibility.cpp
 add_rheoband_test(test_particle_simd_paths SOURCES test_simd_paths.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_thread_team SOURCES test_thread_team.cpp LIBS rheoband_particle)
 add_rheoband_test(test_particle_progress SOURCES test_progress.cpp LIBS rheoband_particle)
+add_rheoband_test(test_particle_checkpoint SOURCES test_checkpoint.cpp LIBS rheoband_particle)
