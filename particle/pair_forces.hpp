@@ -75,6 +75,7 @@ struct ForceParams {
 // (x, y) in one register: the per-particle sums add both components in one instruction (the
 // same IEEE operation on each lane as two scalar additions).
 typedef double Vec2 __attribute__((vector_size(16), aligned(8), may_alias));
+typedef long long Mask2 __attribute__((vector_size(16)));
 inline Vec2 load2(const double* p) {
   return *reinterpret_cast<const Vec2*>(p);
 }
@@ -416,8 +417,10 @@ class PairForcePass {
           const Vec2 f = load2(nearForce + 2 * c);
           const auto i = static_cast<std::size_t>(nearFirst[c]);
           const auto j = static_cast<std::size_t>(nearSecond[c]);
-          const Vec2 zero = {0.0, 0.0};
-          own = (i == current ? own : zero) + f;
+          // (own & mask): no branch, whose outcome (a particle's second near pair or not) is
+          // random; the mask keeps own or gives +0.0, as the sum's start
+          const long long keep = -static_cast<long long>(i == current);
+          own = reinterpret_cast<Vec2>(reinterpret_cast<Mask2>(own) & Mask2{keep, keep}) + f;
           current = i;
           store2(force + 2 * i, own);
           if (j < end) {
