@@ -1,5 +1,5 @@
 #pragma once
-// The AVX-512 intrinsics, for the files built with -march=native. GCC 12 warns falsely inside
+// The AVX-512 intrinsics, for simd_kernels_avx512.cpp (built for AVX-512). GCC 12 warns falsely inside
 // its own intrinsic headers (the _mm512_undefined_pd() start value of many intrinsics is
 // "uninitialized"); the warnings are silenced for those headers' lines only.
 #if defined(__AVX512F__)
