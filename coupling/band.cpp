@@ -17,6 +17,7 @@
 #include "coupling/shear_summary.hpp"
 #include "particle/observables/band_analysis.hpp"
 #include "particle/observables/band_density.hpp"
+#include "particle/observables/cavity_profile.hpp"
 #include "particle/observables/flow_profiles.hpp"
 #include "particle/progress.hpp"
 #include "particle/threads.hpp"
@@ -32,6 +33,8 @@ struct BandScene {
   std::size_t seeds = 1;  // independent runs per rate (or ramp), seeds system.seed, +1, ...
   int bins = 0;
   double windowStrain = 1.0;
+  int cavityEvery = 10;  // profile samples per cavity sample (0: none)
+  double cavityProbe = 0.5;
 };
 
 BandScene readBandScene(const Scene& scene) {
@@ -59,21 +62,26 @@ BandScene readBandScene(const Scene& scene) {
                                           closed(4, 100000)));
   b.windowStrain = scene.real("band.window_strain", 1.0, above(0.0));
   b.seeds = static_cast<std::size_t>(scene.integer("band.seeds", 1, closed(1, 100)));
+  b.cavityEvery = static_cast<int>(scene.integer("band.cavity_every", 10, closed(0, 1000000)));
+  b.cavityProbe = scene.real("band.cavity_probe", 0.5, halfOpen(0.0, 5.0));
   particle::validate(ps.system, ps.integrator);
   return b;
 }
 
-// Per-particle shear stress W_i with sum W_i = area * sigma_xy (virial + kinetic), and z_i.
-void perParticle(const particle::Simulation& sim, std::vector<double>& stress,
+// Per-particle shear stress W_i with sum W_i = area * sigma_xy, normal stress N_i with
+// sum N_i = area * (-sigma_yy) (both virial + kinetic, docs/model.md), and z_i.
+void perParticle(const particle::Simulation& sim, std::vector<double>& stress, std::vector<double>& normal,
                  std::vector<double>& contacts) {
   const auto& s = sim.state();
   const auto& sums = sim.pairSums();
   const double half = 0.5 * sim.box().length();
   stress.resize(s.size());
+  normal.resize(s.size());
   contacts.resize(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double cx = s.vx[i] - sim.rate() * (s.y[i] - half);
     stress[i] = -0.5 * (sums.virialXY[i] + sums.virialYX[i]) - cx * s.vy[i];
+    normal[i] = sums.virialYY[i] + s.vy[i] * s.vy[i];
     contacts[i] = 2.0 * (sums.repulsive[i] + sums.attractive[i]);
   }
 }
@@ -94,7 +102,9 @@ void writeProfiles(const std::string& path, const std::vector<particle::FlowProf
     writeDataset(g, "density", p.density);
     writeDataset(g, "area_fraction", p.areaFraction);
     writeDataset(g, "stress_xy", p.stressXy);
+    writeDataset(g, "normal_stress", p.normalStress);
     writeDataset(g, "z", p.z);
+    if (p.hasCavities) writeDataset(g, "cavity_fraction", p.cavityFraction);
     writeDataset(g, "band_centre_time", bands[k].time);
     writeDataset(g, "band_centre", bands[k].centre);
     writeDataset(g, "centred_y", bands[k].centredY);
@@ -170,10 +180,18 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
         for (double rate : bs.ramp ? bs.rates : std::vector<double>{bs.rates[rateIndex]}) {
           local.emplace_back(particle::FlowProfileOptions{bs.bins, rate, bs.windowStrain});
         }
-        std::vector<double> stress, contacts;
+        std::vector<double> stress, normal, contacts;
+        const particle::CavityProfile cavities({bs.bins, bs.cavityProbe, 0.1});
+        long long hookCalls = 0;
         o.hook = [&](const particle::Simulation& sim, std::size_t stage) {
-          perParticle(sim, stress, contacts);
-          local[stage].sample(sim.state(), sim.box(), sim.time(), {&stress, &contacts});
+          perParticle(sim, stress, normal, contacts);
+          // cavities are costly (a lattice of 0.1 over the cell): every cavityEvery-th sample
+          std::vector<double> cavity;
+          if (bs.cavityEvery > 0 && hookCalls++ % bs.cavityEvery == 0) {
+            cavity = cavities.sample(sim.state(), sim.box()).fraction;
+          }
+          local[stage].sample(sim.state(), sim.box(), sim.time(),
+                              {&stress, &contacts, &normal, cavity.empty() ? nullptr : &cavity});
         };
         const particle::ShearRunResult run = particle::runShear(system, ps.integrator, o);
         if (run.stopped) throw std::runtime_error("run stopped");
@@ -216,9 +234,15 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           // plateau densities of the two bands over the same centred windows, and their trend
           const auto centredArea =
               centredWindowProfiles(profiles[k], bands[k], length, &particle::ProfileWindow::areaFraction);
+          const auto centredNormal =
+              centredWindowProfiles(profiles[k], bands[k], length, &particle::ProfileWindow::normalStress);
+          const auto centredCavity =
+              centredWindowProfiles(profiles[k], bands[k], length, &particle::ProfileWindow::cavityFraction);
           particle::BandDensities densities;
           for (std::size_t w = 0; w < centredWindows.size(); ++w) {
-            densities.addWindow(profiles[k].windows[w].strainEnd, centredWindows[w], centredArea[w]);
+            particle::BandWindowExtras extras{centredNormal[w], {}};
+            if (profiles[k].windows[w].cavitySamples > 0) extras.cavityFraction = centredCavity[w];
+            densities.addWindow(profiles[k].windows[w].strainEnd, centredWindows[w], centredArea[w], extras);
           }
           point["band_density"] = bandDensityJson(densities.result());
           point["profile"] = {{"y", bands[k].centredY},

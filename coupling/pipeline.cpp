@@ -253,6 +253,29 @@ Json compareRuns(const Json& prediction, const Json& band) {
       row["measured_" + key + "_per_seed"] = perSeedJson(perSeed);
       within[key] = optionalJson(decide(predicted, measured, kResolution).within2se);
     }
+    // what the bands' densities are made of: the particle phase's own area fraction and the
+    // cavities (particle/observables/cavity_profile.hpp), and each band's normal stress
+    for (const char* key : {"phi_material_low", "phi_material_high", "cavity_low", "cavity_high",
+                            "normal_stress_low", "normal_stress_high"}) {
+      if (!runs.front()->contains("band_density") || !(*runs.front())["band_density"].contains(key)) continue;
+      const auto perSeed = perSeedValues(runs, "band_threshold", "band_density", key);
+      row[std::string("measured_") + key] = statJson(ensembleOf(perSeed));
+    }
+    // the normal stress that balances across the bands: the prediction's selected pressure
+    // against the runs' -sigma_yy (the two-field model only)
+    if (p->contains("selected_pressure") && (*p)["selected_pressure"].is_number()) {
+      row["predicted_pressure"] = (*p)["selected_pressure"];
+      std::vector<particle::MeanSem> normal;  // per seed, every seed (banded or not)
+      for (const Json* m : runs) {
+        const particle::MeanSem yy =
+            m->contains("stress_yy") ? typedMeanSem((*m)["stress_yy"]) : particle::MeanSem{NAN, NAN};
+        normal.push_back({-yy.mean, yy.sem});
+      }
+      const EnsembleStat measuredPressure = ensembleOf(normal);
+      row["measured_pressure"] = statJson(measuredPressure);
+      const particle::MeanSem predictedPressure{(*p)["selected_pressure"].get<double>(), 0.0};
+      within["pressure"] = optionalJson(decide(predictedPressure, measuredPressure, kResolution).within2se);
+    }
     int drifting = 0;
     for (const Json* m : runs) {
       if (!m->contains("band_density")) continue;

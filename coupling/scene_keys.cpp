@@ -33,7 +33,7 @@ const std::set<std::string>& knownSceneKeys() {
       "continuum.flow_curve.sigma_a", "continuum.flow_curve.tau_a", "continuum.flow_curve.m",
       // coupling steps
       "flowcurve.parallel", "flowcurve.seeds", "surface.phis", "fit.*", "predict.draws", "predict.seed", "band.n", "band.rates", "band.transient_strain", "band.measure_strain", "band.bins",
-      "band.window_strain", "band.parallel", "band.seeds", "ramp.rates", "ramp.strain_per_rate", "observables.structure_factor", "observables.non_affine",
+      "band.window_strain", "band.cavity_every", "band.cavity_probe", "band.parallel", "band.seeds", "ramp.rates", "ramp.strain_per_rate", "observables.structure_factor", "observables.non_affine",
       "observables.every", "observables.q_max",
   };
   return keys;

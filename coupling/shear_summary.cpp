@@ -57,10 +57,31 @@ Json bandDensityJson(const particle::BandDensityResult& d) {
   j["drifting_high"] = d.high.drifting;
   j["plateau_bins_low"] = d.lowBins.size();
   j["plateau_bins_high"] = d.highBins.size();
+  if (d.hasNormalStress) {
+    j["normal_stress_low"] = meanSem(d.normalLow.mean, d.normalLow.sem);
+    j["normal_stress_high"] = meanSem(d.normalHigh.mean, d.normalHigh.sem);
+  }
+  if (d.hasCavities) {
+    j["cavity_low"] = meanSem(d.cavityLow.mean, d.cavityLow.sem);
+    j["cavity_high"] = meanSem(d.cavityHigh.mean, d.cavityHigh.sem);
+    j["phi_material_low"] = meanSem(d.materialLow.mean, d.materialLow.sem);
+    j["phi_material_high"] = meanSem(d.materialHigh.mean, d.materialHigh.sem);
+    j["slope_cavity_high"] = meanSem(d.cavityHigh.slope, d.cavityHigh.slopeSem);
+    j["drifting_cavity_high"] = d.cavityHigh.drifting;
+  }
   Json series = Json::array();
   for (const auto& w : d.windows) {
-    series.push_back({{"strain_end", w.strainEnd}, {"phi_low", finite(w.phiLow)},
-                      {"phi_high", finite(w.phiHigh)}, {"phi_mean", finite(w.phiMean)}});
+    Json entry = {{"strain_end", w.strainEnd}, {"phi_low", finite(w.phiLow)},
+                  {"phi_high", finite(w.phiHigh)}, {"phi_mean", finite(w.phiMean)}};
+    if (d.hasNormalStress) {
+      entry["normal_stress_low"] = finite(w.normalLow);
+      entry["normal_stress_high"] = finite(w.normalHigh);
+    }
+    if (d.hasCavities) {
+      entry["cavity_low"] = finite(w.cavityLow);
+      entry["cavity_high"] = finite(w.cavityHigh);
+    }
+    series.push_back(entry);
   }
   j["window_series"] = series;
   return j;

@@ -6,6 +6,7 @@ target_sources(rheoband_particle PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/flow_profiles.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/band_analysis.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/band_density.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cavity_profile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_export.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lammps_dump_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gsd_reader.cpp

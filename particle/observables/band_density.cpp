@@ -73,16 +73,25 @@ DensityTrend densityTrend(const std::vector<double>& x, const std::vector<double
 BandDensities::BandDensities(BandDensityOptions options) : options_(options) {}
 
 void BandDensities::addWindow(double strainEnd, const std::vector<double>& centredRate,
-                              const std::vector<double>& centredAreaFraction) {
+                              const std::vector<double>& centredAreaFraction,
+                              const BandWindowExtras& extras) {
   if (centredRate.size() != centredAreaFraction.size() || centredRate.size() < 4 ||
       (!rate_.empty() && centredRate.size() != rate_.front().size())) {
     throw std::invalid_argument("band densities: a window needs rate and area-fraction profiles of the "
                                 "same bins (at least 4), got " + std::to_string(centredRate.size()) +
                                 " and " + std::to_string(centredAreaFraction.size()));
   }
+  for (const auto* extra : {&extras.normalStress, &extras.cavityFraction}) {
+    if (!extra->empty() && extra->size() != centredRate.size()) {
+      throw std::invalid_argument("band densities: a window's normal-stress or cavity profile has " +
+                                  std::to_string(extra->size()) + " bins for " +
+                                  std::to_string(centredRate.size()));
+    }
+  }
   strainEnd_.push_back(strainEnd);
   rate_.push_back(centredRate);
   area_.push_back(centredAreaFraction);
+  extras_.push_back(extras);
 }
 
 BandDensityResult BandDensities::result() const {
@@ -115,7 +124,12 @@ BandDensityResult BandDensities::result() const {
   std::sort(r.highBins.begin(), r.highBins.end());
   std::vector<std::size_t> all(bins);
   std::iota(all.begin(), all.end(), std::size_t{0});
-  std::vector<double> low, high;
+  r.hasNormalStress = r.hasCavities = true;
+  for (const auto& e : extras_) {
+    r.hasNormalStress = r.hasNormalStress && !e.normalStress.empty();
+    r.hasCavities = r.hasCavities && !e.cavityFraction.empty();
+  }
+  std::vector<double> low, high, normalLow, normalHigh, cavityLow, cavityHigh, materialLow, materialHigh;
   double phiSum = 0.0;
   for (std::size_t w = 0; w < rate_.size(); ++w) {
     BandDensityWindow bw;
@@ -123,14 +137,41 @@ BandDensityResult BandDensities::result() const {
     bw.phiLow = meanOver(area_[w], r.lowBins);
     bw.phiHigh = meanOver(area_[w], r.highBins);
     bw.phiMean = meanOver(area_[w], all);
+    bw.normalLow = bw.normalHigh = bw.cavityLow = bw.cavityHigh = bw.materialLow = bw.materialHigh = kNan;
+    if (r.hasNormalStress) {
+      bw.normalLow = meanOver(extras_[w].normalStress, r.lowBins);
+      bw.normalHigh = meanOver(extras_[w].normalStress, r.highBins);
+    }
+    if (r.hasCavities) {
+      bw.cavityLow = meanOver(extras_[w].cavityFraction, r.lowBins);
+      bw.cavityHigh = meanOver(extras_[w].cavityFraction, r.highBins);
+      bw.materialLow = bw.phiLow / (1.0 - bw.cavityLow);
+      bw.materialHigh = bw.phiHigh / (1.0 - bw.cavityHigh);
+    }
     low.push_back(bw.phiLow);
     high.push_back(bw.phiHigh);
+    normalLow.push_back(bw.normalLow);
+    normalHigh.push_back(bw.normalHigh);
+    cavityLow.push_back(bw.cavityLow);
+    cavityHigh.push_back(bw.cavityHigh);
+    materialLow.push_back(bw.materialLow);
+    materialHigh.push_back(bw.materialHigh);
     phiSum += bw.phiMean;
     r.windows.push_back(bw);
   }
   r.phiMean = phiSum / static_cast<double>(rate_.size());
   r.low = densityTrend(strainEnd_, low, options_.driftSigma);
   r.high = densityTrend(strainEnd_, high, options_.driftSigma);
+  if (r.hasNormalStress) {
+    r.normalLow = densityTrend(strainEnd_, normalLow, options_.driftSigma);
+    r.normalHigh = densityTrend(strainEnd_, normalHigh, options_.driftSigma);
+  }
+  if (r.hasCavities) {
+    r.cavityLow = densityTrend(strainEnd_, cavityLow, options_.driftSigma);
+    r.cavityHigh = densityTrend(strainEnd_, cavityHigh, options_.driftSigma);
+    r.materialLow = densityTrend(strainEnd_, materialLow, options_.driftSigma);
+    r.materialHigh = densityTrend(strainEnd_, materialHigh, options_.driftSigma);
+  }
   return r;
 }
 

@@ -32,10 +32,20 @@ struct DensityTrend {
 struct BandDensityWindow {
   double strainEnd = 0.0;
   double phiLow = 0.0, phiHigh = 0.0, phiMean = 0.0;  // slow band, fast band, whole height
+  double normalLow = 0.0, normalHigh = 0.0;           // -sigma_yy (NaN without the profile)
+  double cavityLow = 0.0, cavityHigh = 0.0;           // cavity fraction (NaN without it)
+  double materialLow = 0.0, materialHigh = 0.0;       // phi / (1 - cavity fraction)
+};
+
+// Optional centred profiles of a window (empty: not measured).
+struct BandWindowExtras {
+  std::vector<double> normalStress, cavityFraction;
 };
 
 struct BandDensityResult {
   DensityTrend low, high;  // slow band, fast band
+  bool hasNormalStress = false, hasCavities = false;  // in every window
+  DensityTrend normalLow, normalHigh, cavityLow, cavityHigh, materialLow, materialHigh;
   double phiMean = 0.0;    // mean area fraction over all bins and windows
   std::vector<std::size_t> lowBins, highBins;  // the plateau bins (centred indices), ascending
   std::vector<BandDensityWindow> windows;
@@ -46,13 +56,14 @@ class BandDensities {
   explicit BandDensities(BandDensityOptions options = {});
   // One strain window: its end strain and its centred profiles (equal bins, same count always).
   void addWindow(double strainEnd, const std::vector<double>& centredRate,
-                 const std::vector<double>& centredAreaFraction);
+                 const std::vector<double>& centredAreaFraction, const BandWindowExtras& extras = {});
   BandDensityResult result() const;
 
  private:
   BandDensityOptions options_;
   std::vector<double> strainEnd_;
   std::vector<std::vector<double>> rate_, area_;
+  std::vector<BandWindowExtras> extras_;
 };
 
 // Mean, standard error, slope against x and its standard error of y (the trend of one band).

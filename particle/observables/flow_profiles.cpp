@@ -42,12 +42,16 @@ void FlowProfiles::sample(const ParticleState& state, const LeesEdwardsBox& box,
     throw std::invalid_argument("profiles: box length changed between samples (" +
                                 std::to_string(length_) + " -> " + std::to_string(box.length()) + ")");
   const std::size_t n = state.size();
-  for (const auto* a : {inputs.stressXy, inputs.contacts})
+  for (const auto* a : {inputs.stressXy, inputs.normalStress, inputs.contacts})
     if (a != nullptr && a->size() != n)
       throw std::invalid_argument("profiles: per-particle input has " + std::to_string(a->size()) +
                                   " entries for " + std::to_string(n) + " particles");
+  if (inputs.cavityFraction != nullptr && inputs.cavityFraction->size() != bins)
+    throw std::invalid_argument("profiles: cavity input has " + std::to_string(inputs.cavityFraction->size()) +
+                                " bins for " + std::to_string(bins));
   if (!open_) {
-    for (auto* v : {&count_, &sumVx_, &sumArea_, &sumStress_, &sumContacts_}) v->assign(bins, 0.0);
+    for (auto* v : {&count_, &sumVx_, &sumArea_, &sumStress_, &sumNormal_, &sumContacts_, &sumCavity_})
+      v->assign(bins, 0.0);
     current_ = ProfileWindow{};
     current_.timeStart = time;
     current_.strainStart = box.strain();
@@ -61,10 +65,17 @@ void FlowProfiles::sample(const ParticleState& state, const LeesEdwardsBox& box,
     sumVx_[b] += state.vx[j];
     sumArea_[b] += 0.25 * std::numbers::pi * state.diameter[j] * state.diameter[j];
     if (inputs.stressXy != nullptr) sumStress_[b] += (*inputs.stressXy)[j];
+    if (inputs.normalStress != nullptr) sumNormal_[b] += (*inputs.normalStress)[j];
     if (inputs.contacts != nullptr) sumContacts_[b] += (*inputs.contacts)[j];
   }
+  if (inputs.cavityFraction != nullptr) {
+    for (std::size_t b = 0; b < bins; ++b) sumCavity_[b] += (*inputs.cavityFraction)[b];
+    current_.cavitySamples++;
+  }
   hasStress_ = hasStress_ || inputs.stressXy != nullptr;
+  hasNormalStress_ = hasNormalStress_ || inputs.normalStress != nullptr;
   hasContacts_ = hasContacts_ || inputs.contacts != nullptr;
+  hasCavities_ = hasCavities_ || inputs.cavityFraction != nullptr;
   current_.samples++;
   current_.timeEnd = time;
   current_.strainEnd = box.strain();
@@ -80,11 +91,14 @@ void FlowProfiles::closeWindow() {
   const double binArea = length_ * length_ / static_cast<double>(bins);
   const double norm = 1.0 / (static_cast<double>(current_.samples) * binArea);
   ProfileWindow& w = current_;
-  for (auto* v : {&w.vx, &w.density, &w.areaFraction, &w.stressXy, &w.z}) v->assign(bins, kNan);
+  for (auto* v : {&w.vx, &w.density, &w.areaFraction, &w.stressXy, &w.normalStress, &w.z, &w.cavityFraction})
+    v->assign(bins, kNan);
   for (std::size_t b = 0; b < bins; ++b) {
     w.density[b] = count_[b] * norm;
     w.areaFraction[b] = sumArea_[b] * norm;
     if (hasStress_) w.stressXy[b] = sumStress_[b] * norm;
+    if (hasNormalStress_) w.normalStress[b] = sumNormal_[b] * norm;
+    if (w.cavitySamples > 0) w.cavityFraction[b] = sumCavity_[b] / static_cast<double>(w.cavitySamples);
     if (count_[b] > 0.0) {
       w.vx[b] = sumVx_[b] / count_[b];
       if (hasContacts_) w.z[b] = sumContacts_[b] / count_[b];
@@ -99,7 +113,9 @@ FlowProfilesResult FlowProfiles::result() const {
   FlowProfilesResult r;
   const auto bins = static_cast<std::size_t>(options_.bins);
   r.hasStress = hasStress_;
+  r.hasNormalStress = hasNormalStress_;
   r.hasContacts = hasContacts_;
+  r.hasCavities = hasCavities_;
   r.windows = windows_;
   for (std::size_t b = 0; b < bins; ++b)
     r.y.push_back((static_cast<double>(b) + 0.5) * length_ / static_cast<double>(bins));
@@ -126,7 +142,9 @@ FlowProfilesResult FlowProfiles::result() const {
   reduce(&ProfileWindow::density, r.density, r.densitySem);
   reduce(&ProfileWindow::areaFraction, r.areaFraction, r.areaFractionSem);
   reduce(&ProfileWindow::stressXy, r.stressXy, r.stressXySem);
+  reduce(&ProfileWindow::normalStress, r.normalStress, r.normalStressSem);
   reduce(&ProfileWindow::z, r.z, r.zSem);
+  reduce(&ProfileWindow::cavityFraction, r.cavityFraction, r.cavityFractionSem);
   return r;
 }
 

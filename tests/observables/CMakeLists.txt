@@ -4,6 +4,7 @@ add_rheoband_test(test_observables_non_affine SOURCES test_non_affine_dynamics.c
 add_rheoband_test(test_observables_profiles SOURCES test_flow_profiles.cpp LIBS rheoband_particle)
 add_rheoband_test(test_observables_bands SOURCES test_band_analysis.cpp LIBS rheoband_particle)
 add_rheoband_test(test_observables_band_density SOURCES test_band_density.cpp LIBS rheoband_particle)
+add_rheoband_test(test_observables_cavities SOURCES test_cavity_profile.cpp LIBS rheoband_particle)
 add_rheoband_test(test_observables_export SOURCES test_snapshot_export.cpp LIBS rheoband_particle fmt::fmt)
 target_compile_definitions(test_observables_export PRIVATE
   RHEOBAND_OBS_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

@@ -64,6 +64,32 @@ TEST(BandDensities, SyntheticProfileGivesItsPlateauDensitiesAndTrends) {
   EXPECT_NEAR(r.phiMean, (12 * 0.6875 + 2.0 + 4 * (0.625 + 2.5 / 128.0)) / 20.0, 1e-15);
 }
 
+TEST(BandDensities, VoidsInTheFastBandLeaveItsParticlePhaseAsDenseAsTheSlowBand) {
+  // the fast band's deficit is all cavity: phi = 0.6875 (1 - c), c = 1/4 on its plateau, so its
+  // particle phase is exactly at the slow band's 0.6875; the normal stress is the same in both
+  BandDensities densities;
+  for (int w = 0; w < 3; ++w) {
+    std::vector<double> area(20, 0.6875), cavity(20, 0.0), normal(20, 6e-4 + 1e-5 * w);
+    for (int b : {8, 9, 10, 11}) {
+      cavity[b] = 0.25;
+      area[b] = 0.6875 * 0.75;
+    }
+    densities.addWindow(1.0 + w, rateProfile(), area, {normal, cavity});
+  }
+  const BandDensityResult r = densities.result();
+  ASSERT_TRUE(r.hasNormalStress);
+  ASSERT_TRUE(r.hasCavities);
+  EXPECT_EQ(r.high.mean, 0.6875 * 0.75);
+  EXPECT_EQ(r.cavityHigh.mean, 0.25);
+  EXPECT_EQ(r.cavityLow.mean, 0.0);
+  EXPECT_EQ(r.materialHigh.mean, 0.6875);
+  EXPECT_EQ(r.materialLow.mean, 0.6875);
+  EXPECT_EQ(r.materialHigh.sem, 0.0);
+  EXPECT_NEAR(r.normalLow.mean, 6.1e-4, 1e-18);
+  EXPECT_NEAR(r.normalHigh.mean, 6.1e-4, 1e-18);
+  EXPECT_NEAR(r.normalHigh.slope, 1e-5, 1e-18);
+}
+
 TEST(BandDensities, OneWindowHasNoErrorsAndNoTrend) {
   BandDensities densities;
   densities.addWindow(1.0, rateProfile(), areaProfile(0, 1.0));
@@ -77,6 +103,8 @@ TEST(BandDensities, OneWindowHasNoErrorsAndNoTrend) {
 TEST(BandDensities, MismatchedProfilesAreAnError) {
   BandDensities densities;
   EXPECT_THROW(densities.addWindow(1.0, rateProfile(), std::vector<double>(19, 0.7)), std::invalid_argument);
+  EXPECT_THROW(densities.addWindow(1.0, rateProfile(), areaProfile(0, 1.0), {std::vector<double>(19, 0.0), {}}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -104,11 +104,58 @@ TEST(FlowProfiles, TwoSlopeVelocityProfileGivesItsSlopesAwayFromTheKinks) {
   EXPECT_NEAR(mean, rate, 1e-12);  // the profile integrates to the imposed rate
 }
 
+TEST(FlowProfiles, NormalStressSumsToTheTotalAndCavitiesAverageOverTheSamplesCarryingThem) {
+  const double length = 20.0;
+  const int bins = 10, rows = 40, columns = 20;
+  const std::size_t n = static_cast<std::size_t>(rows * columns);
+  ParticleState s = affineLattice(length, rows, columns, 0.0, 0.0);
+  std::vector<double> normal(n);
+  double lowerHalf = 0.0, total = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    normal[j] = 1e-3 * (1.0 + static_cast<double>(j % 7));
+    total += normal[j];
+    if (s.y[j] < 0.5 * length) lowerHalf += normal[j];
+  }
+  FlowProfileOptions o;
+  o.bins = bins;
+  o.windowStrain = 1.0;
+  FlowProfiles profiles(o);
+  LeesEdwardsBox box(length);
+  std::vector<double> cavityA(bins, 0.0), cavityB(bins, 0.0);
+  for (int b = 0; b < bins; ++b) {
+    cavityA[static_cast<std::size_t>(b)] = 0.1 * b;
+    cavityB[static_cast<std::size_t>(b)] = 0.3;
+  }
+  // three samples, two carrying cavities: the window's cavity is the mean of those two
+  profiles.sample(s, box, 0.0, {nullptr, nullptr, &normal, &cavityA});
+  profiles.sample(s, box, 1.0, {nullptr, nullptr, &normal, nullptr});
+  profiles.sample(s, box, 2.0, {nullptr, nullptr, &normal, &cavityB});
+  profiles.closeWindow();
+  const auto r = profiles.result();
+  ASSERT_TRUE(r.hasNormalStress);
+  ASSERT_TRUE(r.hasCavities);
+  ASSERT_EQ(r.windows.size(), 1u);
+  EXPECT_EQ(r.windows[0].cavitySamples, 2u);
+  const double binArea = length * length / bins;
+  double sum = 0.0, lower = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const auto k = static_cast<std::size_t>(b);
+    sum += r.normalStress[k] * binArea;
+    if (b < bins / 2) lower += r.normalStress[k] * binArea;
+    EXPECT_NEAR(r.cavityFraction[k], 0.5 * (0.1 * b + 0.3), 1e-15);
+  }
+  EXPECT_NEAR(sum, total, 1e-12 * total);  // the bins partition the cell
+  EXPECT_NEAR(lower, lowerHalf, 1e-12 * total);
+}
+
 TEST(FlowProfiles, RejectsMismatchedInputs) {
   FlowProfiles profiles;
   ParticleState s = affineLattice(10.0, 10, 10, 0.0, 0.0);
   std::vector<double> wrongSize(3, 0.0);
   EXPECT_THROW(profiles.sample(s, LeesEdwardsBox(10.0), 0.0, {&wrongSize, nullptr}), std::invalid_argument);
+  EXPECT_THROW(profiles.sample(s, LeesEdwardsBox(10.0), 0.0, {nullptr, nullptr, &wrongSize}), std::invalid_argument);
+  EXPECT_THROW(profiles.sample(s, LeesEdwardsBox(10.0), 0.0, {nullptr, nullptr, nullptr, &wrongSize}),
+               std::invalid_argument);
   FlowProfileOptions o;
   o.bins = 2;
   EXPECT_THROW(FlowProfiles{o}, std::invalid_argument);
