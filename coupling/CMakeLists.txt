@@ -36,7 +36,7 @@ target_sources(rheoband_coupling PRIVATE fit.cpp fit_models.cpp)
 target_sources(rheoband PRIVATE cli/cmd_fit.cpp)
 
 # Continuum prediction (coupling/continuum_scene.cpp) and `rheoband predict`.
-target_sources(rheoband_coupling PRIVATE continuum_scene.cpp)
+target_sources(rheoband_coupling PRIVATE continuum_scene.cpp continuum_prediction.cpp)
 target_sources(rheoband PRIVATE cli/cmd_predict.cpp)
 target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 

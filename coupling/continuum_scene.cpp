@@ -120,13 +120,16 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
 }
 
 
+continuum::SurfaceGrid continuumSurfaceGrid(const Surface& surface, const std::string& origin) {
+  continuum::SurfaceGrid g{surface.phi,      surface.rate,        surface.stressXy,
+                           surface.pressure, surface.stressXySem, surface.pressureSem};
+  continuum::validateSurfaceGrid(g, origin);
+  return g;
+}
+
 continuum::SurfaceGrid loadSurfaceFile(const std::string& path) {
   // the file format is read once, by readSurfaceFile (coupling/surface_data.hpp)
-  const Surface file = readSurfaceFile(path);
-  continuum::SurfaceGrid g{file.phi,      file.rate,        file.stressXy,
-                           file.pressure, file.stressXySem, file.pressureSem};
-  continuum::validateSurfaceGrid(g, fmt::format("surface file '{}'", path));
-  return g;
+  return continuumSurfaceGrid(readSurfaceFile(path), fmt::format("surface file '{}'", path));
 }
 
 std::string continuumModelName(ContinuumModel model) {

@@ -11,6 +11,7 @@
 #include "coupling/fit.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/summary.hpp"
+#include "coupling/surface_data.hpp"
 
 namespace rheoband::coupling {
 
@@ -45,6 +46,8 @@ std::shared_ptr<const continuum::FlowCurve> loadFlowCurveFile(const std::string&
 // stress_xy_sem, pressure_sem (optional: without them there is no bootstrap spread), scene.
 // Errors are one line naming the file and the field.
 continuum::SurfaceGrid loadSurfaceFile(const std::string& path);
+// The same from a surface in memory (`rheoband surface`'s result); `origin` names it in errors.
+continuum::SurfaceGrid continuumSurfaceGrid(const Surface& surface, const std::string& origin);
 
 // A fitted curve seen through the continuum's flow-curve interface (for resampled predictions).
 std::shared_ptr<const continuum::FlowCurve> asContinuumCurve(std::unique_ptr<FittedCurve> fit);

@@ -1,4 +1,8 @@
 #include "coupling/pipeline.hpp"
+#include "continuum/two_field.hpp"
+#include "coupling/surface_data.hpp"
+#include "coupling/surface_sweep.hpp"
+#include "coupling/continuum_prediction.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -305,6 +309,45 @@ std::string measuredCell(const Json& row, const char* value, const char* bandedS
   return bandedSeeds == seeds ? text : fmt::format("{} ({}/{} banded)", text, bandedSeeds, seeds);
 }
 
+Json predictOnSurface(const Scene& scene, const Surface& surface, const std::string& origin, double phiMean,
+                      double height, const std::vector<double>& rates, double kappa) {
+  ContinuumScene cs;
+  cs.rates = rates;
+  cs.problem.rate = rates.front();
+  cs.problem.height = height;
+  cs.problem.gradient.kappa0 = kappa;
+  cs.surface = std::make_shared<const continuum::FlowSurface>(continuumSurfaceGrid(surface, origin));
+  cs.curveSource = origin;
+  cs.phiMean = phiMean;
+  cs.problem.curve = std::make_shared<continuum::ConstantVolumeCurve>(cs.surface, cs.phiMean);
+  const std::string model = scene.string("continuum.model", "auto");
+  if (model != "auto" && model != "one_field" && model != "two_field") {
+    throw std::invalid_argument("scene key continuum.model = \"" + model +
+                                "\" is not allowed (allowed: auto, one_field, two_field)");
+  }
+  cs.model = model == "one_field"   ? ContinuumModel::kOneField
+             : model == "two_field" ? ContinuumModel::kTwoField
+                                    : ContinuumModel::kAuto;
+  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
+  cs.bootstrapSamples = static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
+  cs.bootstrapSeed = static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+  Json prediction = predictContinuum(cs).summary;
+  // the comparison reads {mean, sem}: the bootstrap's spread where the row has one
+  for (Json& row : prediction["predictions"]) {
+    auto spread = [&](const char* key) -> Json {
+      const Json* boot = row.contains("bootstrap") ? &row["bootstrap"] : nullptr;
+      if (boot == nullptr || !boot->contains(key)) return nullptr;
+      const Json& sd = (*boot)[key]["sd"];
+      return sd.is_number() ? sd : Json(nullptr);
+    };
+    for (const char* key : {"fraction_high", "selected_stress", "phi_low", "phi_high", "interface_width"}) {
+      const Json value = row[key];
+      row[key] = value.is_number() ? Json{{"mean", value}, {"sem", spread(key)}} : meanSem(NAN, NAN);
+    }
+  }
+  return prediction;
+}
+
 const char* defaultPipelineScene() { return kPipelineDefaultScene; }
 
 Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
@@ -387,7 +430,27 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
       }
     }
   }
-  Json prediction = predictBands(*curve, request);
+  Json prediction;
+  double surfaceCpu = 0.0;
+  if (scene.has("surface.phis")) {
+    // a measured surface around phi: the continuum model that the density coupling needs
+    std::fprintf(stderr, "pipeline: 4/5 surface and continuum prediction\n");
+    const auto surfaceCached = reusable(out / "surface");
+    const fs::path surfaceDir = out / "surface";
+    Surface surface;
+    if (surfaceCached) {
+      surface = readSurfaceFile((surfaceDir / "surface.json").string());
+      surfaceCpu = (*surfaceCached)["cpu_seconds"].get<double>();
+    } else {
+      SurfaceResult measured = runSurface(scene, surfaceDir.string(), fresh);
+      surface = std::move(measured.surface);
+      surfaceCpu = measured.summary["cpu_seconds"].get<double>();
+    }
+    prediction = predictOnSurface(scene, surface, (surfaceDir / "surface.json").string(), ps.system.phi,
+                                  height, rates, request.kappa);
+  } else {
+    prediction = predictBands(*curve, request);
+  }
   prediction["kappa_source"] = kappaSource;
   prediction["calibration_rates"] = calibrationRates;
   prediction["flow_curve"] = {{"model", curve->model()}, {"parameters", curve->parameterMap()}};
@@ -409,8 +472,8 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   summary["fit_best"] = report.best;
   summary["fit_model_used"] = curve->model();
   summary["height"] = height;
-  summary["cpu_seconds"] = {{"flow_curve", smallCpu}, {"large_runs", largeCpu},
-                            {"ratio", smallCpu / largeCpu}};
+  summary["cpu_seconds"] = {{"flow_curve", smallCpu}, {"surface", surfaceCpu}, {"large_runs", largeCpu},
+                            {"ratio", (smallCpu + surfaceCpu) / largeCpu}};
   summary["wall_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
   summary["scene"] = scene.toToml();
   writeJsonFile((out / "compare").string(), Json{{"comparison", comparison}});

@@ -9,6 +9,7 @@
 #include "coupling/fit.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/summary.hpp"
+#include "coupling/surface_data.hpp"
 
 namespace rheoband::coupling {
 
@@ -24,6 +25,13 @@ struct PredictionRequest {
 // Per rate: banded, selected_stress, rate_low, rate_high, fraction_high, interface_width (each
 // {"mean": central value, "sem": spread over the resamples}), plus the central profile.
 Json predictBands(const FittedCurve& fit, const PredictionRequest& request);
+
+// With the scene key surface.phis the pipeline also measures the surface (`rheoband surface`)
+// and predicts on it, with continuum.model (auto by default) choosing one field or two
+// (docs/continuum.md); the rows are those of `predict` with fraction_high, selected_stress,
+// phi_low, phi_high and interface_width as {"mean", "sem": the bootstrap's spread}.
+Json predictOnSurface(const Scene& scene, const Surface& surface, const std::string& origin, double phiMean,
+                      double height, const std::vector<double>& rates, double kappa);
 
 // kappa giving the measured interface width at one rate: w scales as sqrt(kappa) at fixed
 // flow curve, so one solve at a trial kappa fixes it; a second solve checks it.
