@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iterator>
 #include <limits>
@@ -12,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "coupling/flowcurve.hpp"
-#include "coupling/scene.hpp"
+#include "coupling/particle_scene.hpp"
 
 namespace rheoband::coupling {
 
@@ -44,16 +45,6 @@ double processCpuSeconds() {
     return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
   };
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
-
-Value valueOf(const Json& point, const char* key) {
-  const Json& v = point.at(key);
-  Value out;
-  out.mean = v.at("mean").is_number() ? v.at("mean").get<double>()
-                                      : std::numeric_limits<double>::quiet_NaN();
-  out.sem = v.at("sem").is_number() ? v.at("sem").get<double>()
-                                    : std::numeric_limits<double>::quiet_NaN();
-  return out;
 }
 
 Json specJson(const Curve& c) {
@@ -159,38 +150,59 @@ double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 Curve runCurve(const CurveSpec& spec, const std::string& dir, bool progress) {
-  std::string rates = "[";
-  for (std::size_t i = 0; i < spec.rates.size(); ++i)
-    rates += fmt::format("{}{:.17g}", i ? ", " : "", spec.rates[i]);
-  rates += "]";
-  const std::string text = fmt::format(
-      "[system]\nn = {}\nphi = {:.17g}\nu = {:.17g}\ndamping = {:.17g}\nseed = {}\n"
-      "[integrator]\ndt = {:.17g}\nthreads = 1\n"
-      "[shear]\nrates = {}\ntransient_strain = {:.17g}\nmeasure_strain = {:.17g}\n"
-      "[output]\nprogress = false\n[flowcurve]\nparallel = 1\n",
-      spec.n, spec.phi, spec.u, spec.damping, spec.seed, spec.dt, rates, spec.transientStrain,
-      spec.measureStrain);
-  Scene scene = Scene::fromString(text, "validation curve " + spec.name);
-  scene.rejectUnknownKeys();
+  ParticleScene ps;
+  ps.system.n = spec.n;
+  ps.system.phi = spec.phi;
+  ps.system.u = spec.u;
+  ps.system.damping = spec.damping;
+  ps.system.seed = static_cast<std::uint64_t>(spec.seed);
+  ps.integrator.dt = spec.dt;
+  ps.integrator.threads = 1;
+  ps.rates = spec.rates;
+  ps.transientStrain = spec.transientStrain;
+  ps.measureStrain = spec.measureStrain;
+  ps.progress = false;
+  particle::validate(ps.system, ps.integrator);
+  // Rate k runs with seed + k in DIR/NAME/rate_KK, as `rheoband flowcurve` does with one seed.
+  std::vector<SweepRun> runs;
+  for (std::size_t k = 0; k < spec.rates.size(); ++k) {
+    SweepRun r;
+    r.phi = spec.phi;
+    r.rate = spec.rates[k];
+    r.seed = ps.system.seed + k;
+    r.dir = join(join(dir, spec.name), fmt::format("rate_{:02d}", k));
+    r.sceneNote = fmt::format("# validation curve {} rate {:.17g} seed {}\n", spec.name, r.rate, r.seed);
+    r.name = fmt::format("{} rate {}", spec.name, r.rate);
+    runs.push_back(r);
+  }
+  const std::string sceneText = fmt::format(
+      "[system]\nn = {}\nphi = {:.17g}\nu = {:.17g}\ndamping = {:.17g}\n[integrator]\ndt = {:.17g}\n"
+      "[shear]\ntransient_strain = {:.17g}\nmeasure_strain = {:.17g}\n",
+      spec.n, spec.phi, spec.u, spec.damping, spec.dt, spec.transientStrain, spec.measureStrain);
   if (progress)
     std::fprintf(stderr, "validate: %s (N %d, phi %.3g, u %.3g, b %.3g, %zu rates)\n",
                  spec.name.c_str(), spec.n, spec.phi, spec.u, spec.damping, spec.rates.size());
   const double cpu0 = processCpuSeconds();
-  const Json summary = runFlowCurve(scene, join(dir, spec.name), true);
+  const std::vector<SweepPoint> swept = runSweep(ps, runs, 1, sceneText, true, "validate");
   Curve curve;
   curve.spec = spec;
   curve.cpuSeconds = processCpuSeconds() - cpu0;
-  for (const auto& p : summary.at("points")) {
+  for (const SweepPoint& sp : swept) {
+    const auto& means = sp.window.stage.means;
+    auto value = [&](const char* key) {
+      const auto& m = means.at(key);
+      return Value{m.mean, m.sem};
+    };
     CurvePoint point;
-    point.rate = p.at("rate").get<double>();
-    point.stress = valueOf(p, "stress_xy");
-    point.pressure = valueOf(p, "pressure");
-    point.energy = valueOf(p, "energy_per_particle");
-    point.z = valueOf(p, "z");
-    point.zRep = valueOf(p, "z_rep");
-    point.zAtt = valueOf(p, "z_att");
-    point.mu = valueOf(p, "mu");
-    point.stationary = p.value("stationary", true);
+    point.rate = sp.window.stage.rate;
+    point.stress = value("stress_xy");
+    point.pressure = value("pressure");
+    point.energy = value("energy_per_particle");
+    point.z = value("z");
+    point.zRep = value("z_rep");
+    point.zAtt = value("z_att");
+    point.mu = value("mu");
+    point.stationary = sp.window.judgement.stationary;
     curve.points.push_back(point);
   }
   return curve;

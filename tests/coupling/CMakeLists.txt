@@ -12,3 +12,5 @@ if(RHEOBAND_OBSERVABLES)
                     LIBS rheoband_coupling)
   add_rheoband_test(test_band_fraction SOURCES test_band_fraction.cpp LIBS rheoband_coupling)
 endif()
+# The paper-parameter checks on synthetic campaigns with known verdicts.
+add_rheoband_test(test_paper_checks SOURCES test_paper_checks.cpp LIBS rheoband_coupling)
