@@ -120,6 +120,7 @@ const PaperRunResult* CampaignData::find(double phi, double u, double rate, std:
 }
 
 std::vector<PaperRunSpec> paperCampaign(double dt) {
+  if (!(dt > 0)) throw std::invalid_argument(fmt::format("paper campaign: dt = {} must be positive", dt));
   // Every state point once, with the checks that read it.
   std::vector<PaperRunSpec> all;
   auto add = [&](double phi, double u, double rate, const std::string& check) {
@@ -254,7 +255,7 @@ Json paperSummary(const std::string& dir, const std::vector<PaperRunSpec>& plan)
   summary["command"] = "validate --paper";
   summary["runs_planned"] = plan.size();
   summary["runs_finished"] = data.finished.size();
-  summary["cpu_seconds_finished"] = wall;
+  summary["wall_seconds_finished"] = wall;  // each run on one core; CPU seconds when uncontended
   summary["particle_steps_finished"] = particleSteps;
   int pass = 0, fail = 0, pending = 0;
   Json list = Json::array();
@@ -283,7 +284,7 @@ Json paperSummary(const std::string& dir, const std::vector<PaperRunSpec>& plan)
 }
 
 Json runPaperCampaign(const CampaignOptions& options) {
-  std::vector<PaperRunSpec> plan = paperCampaign();
+  const std::vector<PaperRunSpec> plan = options.plan.empty() ? paperCampaign() : options.plan;
   std::set<std::string> names;
   for (const auto& s : plan) names.insert(s.checks.begin(), s.checks.end());
   for (const auto& want : options.only) {
@@ -340,11 +341,19 @@ Json runPaperCampaign(const CampaignOptions& options) {
         runSweep(particleSceneOf(spec), {run}, 1, spec.sceneText(), false, "validate --paper");
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> g(lock);
-        if (particle::interruptSignal() == 0) errors.push_back(e.what());
+        if (particle::interruptSignal() == 0) {
+          errors.push_back(e.what());
+          std::fprintf(stderr, "validate --paper: run failed: %s\n", e.what());
+        }
         continue;
       }
       const std::lock_guard<std::mutex> g(lock);
-      summary = publish();
+      try {
+        summary = publish();
+      } catch (const std::exception& e) {  // a failed write: stop taking runs
+        errors.push_back(e.what());
+        return;
+      }
       if (options.progress)
         std::fprintf(stderr, "validate --paper: %zu of %zu runs finished; %d pass, %d fail, %d pending\n",
                      summary["runs_finished"].get<std::size_t>(), plan.size(),
@@ -361,6 +370,7 @@ Json runPaperCampaign(const CampaignOptions& options) {
   if (!errors.empty())
     throw std::runtime_error(fmt::format("validate --paper: {} run(s) failed; first: {}", errors.size(),
                                          errors.front()));
+  summary["runs_run_now"] = todo.size();
   return summary;
 }
 

@@ -54,8 +54,11 @@ struct CampaignData {
   const PaperRunResult* find(double phi, double u, double rate, std::uint64_t seed = 1) const;
 };
 
+// The campaign's time step, chosen from the dt table of docs/validation.md.
+inline constexpr double kPaperDt = 0.02;
+
 // The campaign at time step dt, in run order.
-std::vector<PaperRunSpec> paperCampaign(double dt = 0.02);
+std::vector<PaperRunSpec> paperCampaign(double dt = kPaperDt);
 
 // Particle-steps and estimated CPU hours per group (PaperRunSpec::group) and in total, as printed by `validate --paper --dry-run`.
 struct CampaignEstimate {
@@ -82,12 +85,13 @@ struct CampaignOptions {
   double nsPerParticleStep = 20.0;  // for the estimate of --dry-run and the progress lines
   bool progress = true;
   std::vector<std::string> only;  // run only the runs of these checks (all when empty)
+  std::vector<PaperRunSpec> plan;  // the runs, in order; empty: paperCampaign()
 };
 
 // Runs every unfinished run of the plan (resuming killed ones from their checkpoints; a run whose
 // folder holds another scene starts afresh), `workers` side by side, each single-threaded, and
 // rewrites DIR/summary.json (the checks' verdicts over the finished runs) after each run.
-// Returns the last summary.
+// Returns the last summary, with `runs_run_now`: the runs this call ran or resumed.
 Json runPaperCampaign(const CampaignOptions& options);
 
 // The checks' verdicts over the runs finished in DIR, without running anything.

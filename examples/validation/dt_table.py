@@ -11,12 +11,12 @@ import sys
 
 out = pathlib.Path(sys.argv[1])
 keys = ["stress_xy", "pressure", "energy_per_particle", "z"]
-print("| phi | rate | dt | " + " | ".join(f"{k} (dev)" for k in keys) + " |")
-print("|---|---|---|" + "---|" * len(keys))
-for phi in ["0.70", "0.84"]:
+print("| phi | rate | seeds | dt | " + " | ".join(f"{k} (dev)" for k in keys) + " |")
+print("|---|---|---|---|" + "---|" * len(keys))
+for prefix, phi in [(p, f) for p in ["", "seeds_"] for f in ["0.70", "0.84"]]:
     runs = {}
     for dt in ["0.01", "0.02", "0.05", "0.1"]:
-        f = out / f"phi{phi}_dt{dt}" / "summary.json"
+        f = out / f"{prefix}phi{phi}_dt{dt}" / "summary.json"
         if f.exists():
             runs[dt] = json.loads(f.read_text())["points"]
     if "0.01" not in runs:
@@ -30,4 +30,5 @@ for phi in ["0.70", "0.84"]:
                 r = ref[k]
                 dev = (m - r["mean"]) / math.hypot(s, r["sem"]) if dt != "0.01" else 0.0
                 cells.append(f"{m:.4g} +- {s:.2g} ({dev:+.1f})")
-            print(f"| {phi} | {p['rate']:.0e} | {dt} | " + " | ".join(cells) + " |")
+            seeds = len(p.get("seeds", [1]))
+            print(f"| {phi} | {p['rate']:.0e} | {seeds} | {dt} | " + " | ".join(cells) + " |")
