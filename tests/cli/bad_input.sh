@@ -76,6 +76,11 @@ if "$rheoband" shear "$work/merge.toml" --set 'system={n=100}' --set output.prog
 else
   echo "FAIL: --set 'system={n=100}' did not keep phi and u"; failures=$((failures + 1))
 fi
+# the paper-parameter campaign's options
+expect "validate --workers 0 is outside the allowed range [1, 256]" validate --paper --workers 0
+expect "validate --dry-run needs --paper" validate --dry-run
+expect "validate --quick and --paper are exclusive" validate --paper --quick
+expect "validate --paper --only nope is not a check; allowed: bagnold," validate --paper --only nope
 [ -e "$work/out/summary.json" ] && { echo "FAIL: a rejected scene wrote a summary"; failures=$((failures + 1)); }
 echo "$(grep -c '^expect ' "$0") checks, $failures failed"
 [ "$failures" -eq 0 ]
