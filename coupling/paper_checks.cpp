@@ -30,8 +30,14 @@ PaperCheck begin(const CampaignData& data, const std::string& name) {
   PaperCheck c;
   c.name = name;
   for (const auto& s : data.planned) c.runsPlanned += reads(s, name);
-  for (const auto& r : data.finished) c.runsFinished += reads(r.spec, name);
+  Json unsteady = Json::array();
+  for (const auto& r : data.finished) {
+    if (!reads(r.spec, name)) continue;
+    ++c.runsFinished;
+    if (!r.stationary) unsteady.push_back(r.spec.key());
+  }
   c.verdict = Verdict::Pending;
+  c.notStationary = unsteady;
   return c;
 }
 
@@ -129,6 +135,7 @@ Json paperCheckJson(const PaperCheck& c) {
          {"verdict", verdictName(c.verdict)},
          {"runs_finished", c.runsFinished},
          {"runs_planned", c.runsPlanned},
+         {"not_stationary", c.notStationary},
          {"measured", c.measured}};
   if (c.verdict == Verdict::Pending)
     j["status"] = fmt::format("pending: {} of {} runs", c.runsFinished, c.runsPlanned);

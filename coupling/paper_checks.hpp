@@ -22,6 +22,9 @@ struct PaperCheck {
   Verdict verdict = Verdict::Pending;
   int runsFinished = 0;
   int runsPlanned = 0;
+  // Keys of the finished runs it reads whose stress drifts over the measurement window (the
+  // steady-state judgement of steady_state.hpp): their means are reported, and flagged here.
+  Json notStationary = Json::array();
 };
 
 Json paperCheckJson(const PaperCheck& check);

@@ -65,6 +65,8 @@ def main():
         paper = ", ".join("%s %s" % (k, v) for k, v in c["paper"].items()) if c["paper"] else "-"
         verdict = c["status"] if c["verdict"] == "pending" else c["verdict"]
         text = measured(c) if c["runs_finished"] else "-"
+        if c.get("not_stationary"):
+            text += " (not stationary: %s)" % ", ".join(c["not_stationary"])
         print("| %s | %s | %s | %s |" % (c["name"], paper, text, verdict))
     print()
     print("%d of %d runs finished, %.0f wall seconds of single-core runs, %.3g particle-steps" % (

@@ -194,6 +194,19 @@ TEST(PaperChecks, AMissingRunLeavesItsChecksPendingAndOthersJudged) {
   }
 }
 
+TEST(PaperChecks, ADriftingRunIsNamedByEveryCheckThatReadsIt) {
+  const auto d = campaign([](rc::PaperRunResult& r) {
+    if (r.spec.u == 0.0 && r.spec.phi < 0.7 && r.spec.rate < 2e-3) r.stationary = false;
+  });
+  for (const auto& c : rc::runPaperChecks(d)) {
+    const rc::Json j = rc::paperCheckJson(c);
+    if (c.name == "bagnold")
+      EXPECT_EQ(j["not_stationary"], rc::Json::array({"u0e+00_phi0.6500_rate1.00e-03_seed1"}));
+    else
+      EXPECT_TRUE(j["not_stationary"].empty()) << c.name;
+  }
+}
+
 TEST(PaperChecks, CurveMinimumDepthIsTheSmallerSideMargin) {
   // lowest value at index 2; left margin (5 - 1)/hypot(1, 1), right (3 - 1)/hypot(1, 1)
   const std::vector<rc::CurveSample> curve = {{1, {4, 1}}, {2, {5, 1}}, {3, {1, 1}}, {4, {3, 1}}};
