@@ -39,7 +39,7 @@ def flow_curves(runs, out):
     fig, ax = plt.subplots(1, 5, figsize=(22, 4))
     panels = [("stress_xy", 1 / u, "sigma d / (eps u)", "log"),
               ("pressure", 1 / u, "P d / (eps u)", "symlog"),
-              ("energy_per_particle", 1 / u ** 2, "E / (eps u^2)", "linear"),
+              ("energy_per_particle", 1 / u ** 2, "E / (eps u^2)", "symlog"),
               ("z", 1.0, "z", "linear"),
               ("mu", 1.0, "mu = sigma / P", "linear")]
     cmap = plt.get_cmap("viridis")
@@ -47,18 +47,27 @@ def flow_curves(runs, out):
         color = cmap(k / max(1, len(phis) - 1))
         for a, (key, scale, _, _) in zip(ax, panels):
             r, m, e = curve(runs, phi, u, key, scale)
+            if key == "mu":  # mu only where P is resolved (P > 3 sem)
+                _, p, pe = curve(runs, phi, u, "pressure")
+                keep = p > 3 * pe
+                r, m, e = r[keep], m[keep], e[keep]
             if len(r):
                 a.errorbar(r, m, e, fmt="o-", ms=3, color=color, label="phi = %.2f" % phi)
     r, m, e = curve(runs, 0.65, 0.0, "stress_xy", 1 / u)
     if len(r):
         ax[0].errorbar(r, m, e, fmt="s--", ms=3, color="k", label="u = 0, phi = 0.65")
     for a, (key, _, label, yscale) in zip(ax, panels):
-        a.set(xscale="log", yscale=yscale, xlabel="gdot", ylabel=label)
+        a.set(xscale="log", xlabel="gdot", ylabel=label)
+        if yscale == "symlog":
+            a.set_yscale("symlog", linthresh=1e-2)
+        else:
+            a.set_yscale(yscale)
         if key == "z":
             a.axhline(4, color="k", ls=":", lw=0.8)
         if key == "pressure":
             a.axhline(0, color="k", ls=":", lw=0.8)
-    ax[4].set_ylim(-1, 3)
+    ax[4].set_ylim(0, 3)
+    ax[4].set_title("mu where P > 3 sem", fontsize=8)
     ax[0].legend(fontsize=6)
     fig.suptitle("u = 2e-4, b = 2, N = 1000 (finished runs)", fontsize=9)
     fig.tight_layout()
@@ -79,7 +88,8 @@ def collapse(runs, out):
         a.set(xscale="log", xlabel="gdot / u  (~ gdot tau_a)", ylabel=label)
     ax[0].set_yscale("log")
     ax[1].axhline(4, color="k", ls=":", lw=0.8)
-    ax[0].legend(fontsize=7)
+    if ax[0].get_legend_handles_labels()[0]:
+        ax[0].legend(fontsize=7)
     fig.suptitle("phi = 0.75: collapse against gdot tau_a, tau_a ~ 1/u (finished runs)", fontsize=9)
     fig.tight_layout()
     path = os.path.join(out, "paper_collapse.png")
