@@ -37,6 +37,15 @@ void dryRun(const ValidateCommand& cmd) {
   for (const auto& g : e.groups)
     std::printf("%-20s %6d %16.4g %10.2f\n", g.check.c_str(), g.runs, g.particleSteps, g.cpuHours);
   std::printf("%-20s %6zu %16.4g %10.2f\n", "total", plan.size(), e.particleSteps, e.cpuHours);
+  std::vector<coupling::PaperRunSpec> outstanding;
+  for (const auto& s : plan)
+    if (!coupling::readFinishedRun(cmd.out, s)) outstanding.push_back(s);
+  if (outstanding.size() < plan.size()) {
+    const auto left = coupling::estimateCampaign(outstanding, cmd.nsPerParticleStep);
+    std::printf("finished in %s: %zu of %zu runs; outstanding %.4g particle-steps, %.2f CPU hours\n",
+                cmd.out.c_str(), plan.size() - outstanding.size(), plan.size(), left.particleSteps,
+                left.cpuHours);
+  }
 }
 }  // namespace
 
@@ -47,7 +56,8 @@ void registerValidate(CLI::App& app) {
   sub->add_flag("--quick", cmd->quick, "only the quick checks (a few CPU minutes)");
   sub->add_flag("--paper", cmd->paper,
                 "the campaign at the paper's parameters (resumable; a rerun skips finished runs)");
-  sub->add_flag("--dry-run", cmd->dryRun, "with --paper: print the runs' cost and run nothing");
+  sub->add_flag("--dry-run", cmd->dryRun,
+                "with --paper: print the runs' cost (and what --out has finished); run nothing");
   sub->add_option("--workers", cmd->workers, "with --paper: runs side by side, each on one thread")
       ->capture_default_str();
   sub->add_option("--ns-per-particle-step", cmd->nsPerParticleStep,
