@@ -46,4 +46,7 @@ if(RHEOBAND_OBSERVABLES)
   target_compile_definitions(rheoband_coupling PRIVATE RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp cli/cmd_compare.cpp)
   target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)
+  # LAMMPS as the engine of large runs: `rheoband export lammps`, `rheoband import lammps`.
+  target_sources(rheoband_coupling PRIVATE lammps_export.cpp lammps_import.cpp)
+  target_sources(rheoband PRIVATE cli/cmd_export.cpp cli/cmd_import.cpp)
 endif()

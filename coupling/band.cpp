@@ -25,44 +25,6 @@ namespace rheoband::coupling {
 
 namespace {
 
-struct BandScene {
-  ParticleScene particles;
-  std::vector<double> rates;
-  bool ramp = false;
-  std::size_t seeds = 1;  // independent runs per rate (or ramp), seeds system.seed, +1, ...
-  int bins = 0;
-  double windowStrain = 1.0;
-};
-
-BandScene readBandScene(const Scene& scene) {
-  BandScene b;
-  b.particles = readParticleScene(scene, true);
-  auto& ps = b.particles;
-  ps.system.n = scene.integer("band.n", ps.system.n, closed(2, 2e8));
-  if (scene.has("ramp.rates")) {
-    if (scene.has("band.rates")) {
-      throw std::invalid_argument("scene keys band.rates and ramp.rates are exclusive: give one");
-    }
-    b.rates = scene.realList("ramp.rates", above(0.0));
-    b.ramp = true;
-    const double perRate = scene.real("ramp.strain_per_rate", 20.0, above(0.0));
-    ps.transientStrain = 0.0;
-    ps.measureStrain = perRate;
-  } else {
-    b.rates = scene.has("band.rates") ? scene.realList("band.rates", above(0.0)) : ps.rates;
-    ps.transientStrain = scene.real("band.transient_strain", ps.transientStrain, atLeast(0.0));
-    ps.measureStrain = scene.real("band.measure_strain", ps.measureStrain, above(0.0));
-  }
-  const double length = particle::boxLength(ps.system);
-  // default: bins of about two small diameters, at least 10
-  b.bins = static_cast<int>(scene.integer("band.bins", std::max(10, static_cast<int>(length / 2.0)),
-                                          closed(4, 100000)));
-  b.windowStrain = scene.real("band.window_strain", 1.0, above(0.0));
-  b.seeds = static_cast<std::size_t>(scene.integer("band.seeds", 1, closed(1, 100)));
-  particle::validate(ps.system, ps.integrator);
-  return b;
-}
-
 // Per-particle shear stress W_i with sum W_i = area * sigma_xy (virial + kinetic), and z_i.
 void perParticle(const particle::Simulation& sim, std::vector<double>& stress,
                  std::vector<double>& contacts) {
@@ -110,6 +72,79 @@ void writeProfiles(const std::string& path, const std::vector<particle::FlowProf
 }
 
 }  // namespace
+
+BandScene readBandScene(const Scene& scene) {
+  BandScene b;
+  b.particles = readParticleScene(scene, true);
+  auto& ps = b.particles;
+  ps.system.n = scene.integer("band.n", ps.system.n, closed(2, 2e8));
+  if (scene.has("ramp.rates")) {
+    if (scene.has("band.rates")) {
+      throw std::invalid_argument("scene keys band.rates and ramp.rates are exclusive: give one");
+    }
+    b.rates = scene.realList("ramp.rates", above(0.0));
+    b.ramp = true;
+    const double perRate = scene.real("ramp.strain_per_rate", 20.0, above(0.0));
+    ps.transientStrain = 0.0;
+    ps.measureStrain = perRate;
+  } else {
+    b.rates = scene.has("band.rates") ? scene.realList("band.rates", above(0.0)) : ps.rates;
+    ps.transientStrain = scene.real("band.transient_strain", ps.transientStrain, atLeast(0.0));
+    ps.measureStrain = scene.real("band.measure_strain", ps.measureStrain, above(0.0));
+  }
+  const double length = particle::boxLength(ps.system);
+  // default: bins of about two small diameters, at least 10
+  b.bins = static_cast<int>(scene.integer("band.bins", std::max(10, static_cast<int>(length / 2.0)),
+                                          closed(4, 100000)));
+  b.windowStrain = scene.real("band.window_strain", 1.0, above(0.0));
+  b.seeds = static_cast<std::size_t>(scene.integer("band.seeds", 1, closed(1, 100)));
+  particle::validate(ps.system, ps.integrator);
+  return b;
+}
+
+Json bandObservablesJson(const particle::FlowProfilesResult& profiles, const particle::BandResult& bands,
+                         double length) {
+  Json j;
+  j["band"] = bandFitJson(bands.centredFit);
+  j["band"]["banded_window_fraction"] = bands.bandedFraction;
+  j["band"]["windows"] = bands.fits.size();
+  std::vector<Json> centres;
+  for (std::size_t w = 0; w < bands.centre.size(); ++w) {
+    centres.push_back({{"time", bands.time[w]}, {"centre", bands.centre[w]},
+                       {"banded", bands.fits[w].banded}});
+  }
+  j["band"]["centre_series"] = centres;
+  // model-free fraction (coupling/band_fraction.hpp): for interfaces too wide for the fit
+  const auto centredWindows = centredWindowProfiles(profiles, bands, length);
+  const ThresholdFraction tf = thresholdFraction(centredWindows, length);
+  // the same measure on each window alone (noisier), to see whether the band still evolves
+  std::vector<Json> windowSeries;
+  for (std::size_t w = 0; w < centredWindows.size(); ++w) {
+    double f = 0, lo = 0, hi = 0;
+    thresholdFractionOfProfile(centredWindows[w], length, ThresholdOptions{}, f, lo, hi);
+    windowSeries.push_back({{"strain_end", profiles.windows[w].strainEnd},
+                            {"fraction_high", f}, {"rate_low", lo}, {"rate_high", hi}});
+  }
+  j["band_threshold"] = {{"banded", tf.banded},
+                         {"fraction_high", meanSem(tf.fraction, tf.fractionSem)},
+                         {"rate_low", meanSem(tf.gLow, tf.gLowSem)},
+                         {"rate_high", meanSem(tf.gHigh, tf.gHighSem)},
+                         {"windows", tf.windows},
+                         {"resamples", tf.resamples},
+                         {"window_series", windowSeries}};
+  // plateau densities of the two bands over the same centred windows, and their trend
+  const auto centredArea =
+      centredWindowProfiles(profiles, bands, length, &particle::ProfileWindow::areaFraction);
+  particle::BandDensities densities;
+  for (std::size_t w = 0; w < centredWindows.size(); ++w) {
+    densities.addWindow(profiles.windows[w].strainEnd, centredWindows[w], centredArea[w]);
+  }
+  j["band_density"] = bandDensityJson(densities.result());
+  j["profile"] = {{"y", bands.centredY},
+                      {"local_rate", bands.centredRate},
+                      {"local_rate_sem", bands.centredRateSem}};
+  return j;
+}
 
 Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
   const BandScene bs = readBandScene(scene);
@@ -186,44 +221,7 @@ Json runBand(const Scene& scene, const std::string& outDir, bool fresh) {
           bands[k] = analysis.result();
           Json point = stageJson(run.stages[s]);
           point["seed"] = system.seed;
-          point["band"] = bandFitJson(bands[k].centredFit);
-          point["band"]["banded_window_fraction"] = bands[k].bandedFraction;
-          point["band"]["windows"] = bands[k].fits.size();
-          std::vector<Json> centres;
-          for (std::size_t w = 0; w < bands[k].centre.size(); ++w) {
-            centres.push_back({{"time", bands[k].time[w]}, {"centre", bands[k].centre[w]},
-                               {"banded", bands[k].fits[w].banded}});
-          }
-          point["band"]["centre_series"] = centres;
-          // model-free fraction (coupling/band_fraction.hpp): for interfaces too wide for the fit
-          const auto centredWindows = centredWindowProfiles(profiles[k], bands[k], length);
-          const ThresholdFraction tf = thresholdFraction(centredWindows, length);
-          // the same measure on each window alone (noisier), to see whether the band still evolves
-          std::vector<Json> windowSeries;
-          for (std::size_t w = 0; w < centredWindows.size(); ++w) {
-            double f = 0, lo = 0, hi = 0;
-            thresholdFractionOfProfile(centredWindows[w], length, ThresholdOptions{}, f, lo, hi);
-            windowSeries.push_back({{"strain_end", profiles[k].windows[w].strainEnd},
-                                    {"fraction_high", f}, {"rate_low", lo}, {"rate_high", hi}});
-          }
-          point["band_threshold"] = {{"banded", tf.banded},
-                                     {"fraction_high", meanSem(tf.fraction, tf.fractionSem)},
-                                     {"rate_low", meanSem(tf.gLow, tf.gLowSem)},
-                                     {"rate_high", meanSem(tf.gHigh, tf.gHighSem)},
-                                     {"windows", tf.windows},
-                                     {"resamples", tf.resamples},
-                                     {"window_series", windowSeries}};
-          // plateau densities of the two bands over the same centred windows, and their trend
-          const auto centredArea =
-              centredWindowProfiles(profiles[k], bands[k], length, &particle::ProfileWindow::areaFraction);
-          particle::BandDensities densities;
-          for (std::size_t w = 0; w < centredWindows.size(); ++w) {
-            densities.addWindow(profiles[k].windows[w].strainEnd, centredWindows[w], centredArea[w]);
-          }
-          point["band_density"] = bandDensityJson(densities.result());
-          point["profile"] = {{"y", bands[k].centredY},
-                              {"local_rate", bands[k].centredRate},
-                              {"local_rate_sem", bands[k].centredRateSem}};
+          point.update(bandObservablesJson(profiles[k], bands[k], length));
           point["cpu_seconds"] = run.wallSeconds * engineThreads;
           point["threads"] = engineThreads;
           points[k] = point;

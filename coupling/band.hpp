@@ -6,10 +6,31 @@
 #include <string>
 #include <vector>
 
+#include "coupling/particle_scene.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/summary.hpp"
+#include "particle/observables/band_analysis.hpp"
+#include "particle/observables/flow_profiles.hpp"
 
 namespace rheoband::coupling {
+
+struct BandScene {
+  ParticleScene particles;  // system.n replaced by band.n; strains by band.* (or the ramp's)
+  std::vector<double> rates;
+  bool ramp = false;
+  std::size_t seeds = 1;  // independent runs per rate (or ramp), seeds system.seed, +1, ...
+  int bins = 0;
+  double windowStrain = 1.0;
+};
+
+// The band.* and ramp.* keys over the particle sections, with their ranges.
+BandScene readBandScene(const Scene& scene);
+
+// One band point's analysis of its profiles: band (the tanh-pair fit of the centred profile and
+// the band centre per window), band_threshold (the model-free fraction), band_density and the
+// centred profile.
+Json bandObservablesJson(const particle::FlowProfilesResult& profiles, const particle::BandResult& bands,
+                         double length);
 
 Json runBand(const Scene& scene, const std::string& outDir, bool fresh);
 

@@ -35,6 +35,8 @@ const std::set<std::string>& knownSceneKeys() {
       "flowcurve.parallel", "flowcurve.seeds", "surface.phis", "fit.*", "predict.draws", "predict.seed", "band.n", "band.rates", "band.transient_strain", "band.measure_strain", "band.bins",
       "band.window_strain", "band.parallel", "band.seeds", "ramp.rates", "ramp.strain_per_rate", "observables.structure_factor", "observables.non_affine",
       "observables.every", "observables.q_max",
+      // LAMMPS export (coupling/lammps_export.hpp)
+      "lammps.dump_every",
   };
   return keys;
 }

@@ -33,5 +33,7 @@ void registerFit(CLI::App& app);
 void registerPredict(CLI::App& app);
 void registerAnalyze(CLI::App& app);
 void registerValidate(CLI::App& app);
+void registerExport(CLI::App& app);
+void registerImport(CLI::App& app);
 
 }  // namespace rheoband::cli

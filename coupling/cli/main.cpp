@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   rheoband::cli::registerBand(app);
   rheoband::cli::registerPipeline(app);
   rheoband::cli::registerCompare(app);
+  rheoband::cli::registerExport(app);
+  rheoband::cli::registerImport(app);
 #endif
   try {  // RHEOBAND_SIMD is checked before any work: a path this CPU lacks is an input error
     rheoband::particle::engineSimdPath();

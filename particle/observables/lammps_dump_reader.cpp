@@ -155,7 +155,7 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
       st.y[j] = fy;
       st.unwrapX[j] = ux + x - fx;
       st.unwrapY[j] = uy + y - fy;
-      if (vx.first >= 0) st.vx[j] = v[static_cast<std::size_t>(vx.first)];
+      if (vx.first >= 0) st.vx[j] = v[static_cast<std::size_t>(vx.first)] - ny * options.rate * length;
       if (vy.first >= 0) st.vy[j] = v[static_cast<std::size_t>(vy.first)];
       st.diameter[j] = radius.first >= 0 ? 2.0 * v[static_cast<std::size_t>(radius.first)]
                                          : v[static_cast<std::size_t>(diameter.first)];

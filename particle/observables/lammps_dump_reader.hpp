@@ -30,6 +30,11 @@ struct LammpsFrame {
 struct LammpsReadOptions {
   std::size_t every = 1;       // keep every n-th frame
   std::size_t maxFrames = 0;   // 0: all
+  // The run's shear rate. LAMMPS remaps an atom that left the cell through y (and its velocity,
+  // with `fix deform ... remap v`) only when it rebuilds its neighbour lists, so a dump can hold
+  // atoms just outside the cell. Folding one in by n periods in y also shifts its v_x by
+  // -n rate L, the velocity of that Lees-Edwards image; 0 leaves velocities as dumped.
+  double rate = 0.0;
 };
 
 std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsReadOptions& options = {});

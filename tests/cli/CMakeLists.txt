@@ -14,3 +14,21 @@ endif()
 add_cli_test(cli_simd_paths simd_paths.sh 300)
 add_cli_test(cli_output_folder output_folder.sh 300)
 add_cli_test(cli_signals signals.sh 300)
+
+# LAMMPS as the engine of large runs (export, import); needs stock LAMMPS and mpirun.
+find_program(RHEOBAND_LMP lmp)
+find_program(RHEOBAND_MPIRUN mpirun)
+if(RHEOBAND_OBSERVABLES AND RHEOBAND_LMP AND RHEOBAND_MPIRUN)
+  add_test(NAME cli_lammps_roundtrip
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_roundtrip.sh $<TARGET_FILE:rheoband>
+                   ${RHEOBAND_LMP} ${RHEOBAND_MPIRUN} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_import_peer.py)
+  set_tests_properties(cli_lammps_roundtrip PROPERTIES LABELS unit TIMEOUT 300)
+  add_test(NAME cli_lammps_vs_engine
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_vs_engine.sh $<TARGET_FILE:rheoband>
+                   ${RHEOBAND_LMP} ${RHEOBAND_MPIRUN})
+  set_tests_properties(cli_lammps_vs_engine PROPERTIES LABELS validation TIMEOUT 1800)
+  add_test(NAME cli_paper_banding_export
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_banding_export.sh $<TARGET_FILE:rheoband>
+                   ${RHEOBAND_LMP} ${PROJECT_SOURCE_DIR}/examples/paper_banding.toml)
+  set_tests_properties(cli_paper_banding_export PROPERTIES LABELS unit TIMEOUT 300)
+endif()

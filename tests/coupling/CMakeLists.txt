@@ -11,4 +11,5 @@ if(RHEOBAND_OBSERVABLES)
   add_rheoband_test(test_prediction_vs_measurement SOURCES test_prediction_vs_measurement.cpp
                     LIBS rheoband_coupling)
   add_rheoband_test(test_band_fraction SOURCES test_band_fraction.cpp LIBS rheoband_coupling)
+  add_rheoband_test(test_lammps_export SOURCES test_lammps_export.cpp LIBS rheoband_coupling)
 endif()
