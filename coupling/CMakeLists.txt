@@ -12,7 +12,20 @@ add_library(rheoband_coupling
   hdf5_output.cpp
   summary.cpp
   output_folder.cpp
+  mpi_ensemble.cpp
 )
+# Ensembles over MPI (coupling/mpi_ensemble.hpp): on where CMake finds MPI; without it, or when not
+# launched by mpirun, every command is the single process.
+option(RHEOBAND_MPI "spread the runs of flowcurve and surface over MPI ranks when MPI is found" ON)
+if(RHEOBAND_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    # only mpi_ensemble.cpp includes mpi.h
+    set_source_files_properties(mpi_ensemble.cpp PROPERTIES COMPILE_DEFINITIONS RHEOBAND_HAVE_MPI)
+    target_link_libraries(rheoband_coupling PRIVATE MPI::MPI_CXX)
+    set_property(GLOBAL PROPERTY RHEOBAND_HAVE_MPI ON)  # tests/cli runs the ensembles under mpirun
+  endif()
+endif()
 # The default scenes are the example files, compiled in (one source; coupling/default_scenes.hpp).
 file(READ ${PROJECT_SOURCE_DIR}/examples/shear_default.toml RHEOBAND_SHEAR_DEFAULT_SCENE)
 file(READ ${PROJECT_SOURCE_DIR}/examples/pipeline_default.toml RHEOBAND_PIPELINE_DEFAULT_SCENE)

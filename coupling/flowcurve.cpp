@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include "coupling/hdf5_output.hpp"
+#include "coupling/mpi_ensemble.hpp"
 #include "coupling/particle_scene.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/steady_state.hpp"
@@ -62,11 +63,17 @@ std::vector<SweepPoint> runSweep(const ParticleScene& ps, const std::vector<Swee
   const std::size_t jobs = runs.size();
   std::vector<SweepPoint> points(jobs);
   std::vector<std::string> errors(jobs);
+  // this process's share of the runs: all of them, or under MPI those of its rank
+  std::vector<std::size_t> mine;
+  for (std::size_t job = 0; job < jobs; ++job) {
+    if (ensemble::runsJob(job)) mine.push_back(job);
+  }
   std::atomic<std::size_t> next{0};
   std::mutex printLock;
   auto worker = [&]() {
     omp_set_num_threads(1);
-    for (std::size_t job = next++; job < jobs; job = next++) {
+    for (std::size_t k = next++; k < mine.size(); k = next++) {
+      const std::size_t job = mine[k];
       const SweepRun& spec = runs[job];
       try {
         std::filesystem::create_directories(spec.dir);
@@ -82,7 +89,9 @@ std::vector<SweepPoint> runSweep(const ParticleScene& ps, const std::vector<Swee
         const particle::ShearRunResult run = particle::runShear(system, ps.integrator, o);
         // steady state from the data: never earlier than the scene's transient strain
         SweepPoint point{steadyWindow(run, ps.blocks, spec.rate, system), system.seed};
-        writeJsonFile(spec.dir, sweepPointJson(point));
+        Json runSummary = sweepPointJson(point);
+        if (ensemble::ranks() > 1) runSummary["rank"] = ensemble::rank();
+        writeJsonFile(spec.dir, runSummary);
         const auto& stress = point.window.stage.means.at("stress_xy");
         const bool stationary = point.window.judgement.stationary;
         points[job] = std::move(point);
@@ -97,8 +106,10 @@ std::vector<SweepPoint> runSweep(const ParticleScene& ps, const std::vector<Swee
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 0; w < std::min<int>(workers, static_cast<int>(jobs)); ++w) pool.emplace_back(worker);
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(mine.size())); ++w) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  ensemble::gatherSweep(points, errors);  // rank 0 gets every rank's points and errors
+  if (!ensemble::isOutputRank()) return points;  // rank 0 reports and writes
   for (std::size_t job = 0; job < jobs; ++job) {
     if (!errors[job].empty()) {
       throw std::runtime_error(fmt::format("{}: {}", runs[job].name, errors[job]));
@@ -165,6 +176,7 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
     runs.push_back(r);
   }
   const std::vector<SweepPoint> swept = runSweep(ps, runs, workers, sceneText, fresh, "flowcurve");
+  if (!ensemble::isOutputRank()) return Json{{"points", Json::array()}};  // rank 0 writes the files
   // One point per rate. With several seeds: the mean over seeds (combineSeeds: small systems at
   // low rates scatter far more from seed to seed than their block errors say).
   std::vector<Json> points;
@@ -181,6 +193,10 @@ Json runFlowCurve(const Scene& scene, const std::string& outDir, bool fresh) {
   summary["seeds_per_rate"] = seeds;
   summary["points"] = points;
   summary["cpu_seconds"] = cpu;
+  if (ensemble::ranks() > 1) {
+    summary["mpi_ranks"] = ensemble::ranks();
+    summary["run_ranks"] = ensemble::jobRanks(runs.size());
+  }
   summary["scene"] = sceneText;
   std::vector<std::string> names = {"rate", "stress_xy", "stress_xy_sem", "stress_xy_virial",
                                     "stress_xy_virial_sem", "pressure", "pressure_sem",

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "coupling/mpi_ensemble.hpp"
 #include "particle/durable_file.hpp"
 
 namespace rheoband::coupling {
@@ -57,6 +58,8 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> results,
     }
   }
   lockPath_ = (fs::path(dir_) / ".rheoband.lock").string();
+  // under MPI rank 0 owns the folder; the other ranks write only their runs' own folders
+  if (!ensemble::isOutputRank()) return;
   // The lock is the flock on the file, not the file: a process that dies releases it. After
   // taking it, the path must still name the locked file (a finishing owner unlinks it).
   for (int attempt = 0; attempt < 100 && lockFd_ < 0; ++attempt) {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "coupling/flowcurve.hpp"
+#include "coupling/mpi_ensemble.hpp"
 #include "coupling/particle_scene.hpp"
 
 namespace rheoband::coupling {
@@ -80,6 +81,7 @@ SurfaceResult runSurface(const Scene& scene, const std::string& outDir, bool fre
     }
   }
   const std::vector<SweepPoint> swept = runSweep(ps, runs, sweepWorkers(scene), sceneText, fresh, "surface");
+  if (!ensemble::isOutputRank()) return {};  // rank 0 writes the files
 
   SurfaceResult result;
   Surface& s = result.surface;
@@ -119,6 +121,10 @@ SurfaceResult runSurface(const Scene& scene, const std::string& outDir, bool fre
   summary["seeds_per_point"] = grid.seeds;
   summary["points"] = points;
   summary["cpu_seconds"] = cpu;
+  if (ensemble::ranks() > 1) {
+    summary["mpi_ranks"] = ensemble::ranks();
+    summary["run_ranks"] = ensemble::jobRanks(runs.size());
+  }
   summary["scene"] = sceneText;
   // surface.json first: a folder with summary.json holds a complete result
   writeJsonFile(outDir, surfaceJson(s), "surface.json");

@@ -8,6 +8,8 @@ packages=(
   libhdf5-dev libfftw3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-h5py
+  # MPI ensembles and LAMMPS as the engine of large runs (docs/scaling.md; optional at build time)
+  libopenmpi-dev openmpi-bin lammps
 )
 missing=()
 for p in "${packages[@]}"; do

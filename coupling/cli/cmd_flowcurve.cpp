@@ -6,6 +6,7 @@
 #include "coupling/output_folder.hpp"
 #include "particle/interrupt.hpp"
 #include "coupling/flowcurve.hpp"
+#include "coupling/mpi_ensemble.hpp"
 
 namespace rheoband::cli {
 
@@ -42,6 +43,7 @@ void registerFlowCurve(CLI::App& app) {
                                         {cmd->common.scene});
     particle::installInterruptHandlers();  // each rate's run checkpoints and stops
     const auto summary = coupling::runFlowCurve(scene, cmd->common.out, cmd->fresh);
+    if (!coupling::ensemble::isOutputRank()) return;  // rank 0 wrote the files
     std::printf("flowcurve: %zu points written to %s/summary.json\n", summary["points"].size(),
                 cmd->common.out.c_str());
   });

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/mpi_ensemble.hpp"
 #include "coupling/surface_sweep.hpp"
 
 namespace rheoband::cli {
@@ -23,6 +24,7 @@ void registerSurface(CLI::App& app) {
   sub->callback([cmd]() {
     const coupling::Scene scene = loadScene(cmd->common);
     const auto result = coupling::runSurface(scene, cmd->common.out, cmd->fresh);
+    if (!coupling::ensemble::isOutputRank()) return;  // rank 0 wrote the files
     std::printf("surface: %zu x %zu points written to %s/surface.json\n", result.surface.phi.size(),
                 result.surface.rate.size(), cmd->common.out.c_str());
   });

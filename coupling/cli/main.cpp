@@ -3,10 +3,12 @@
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/mpi_ensemble.hpp"
 #include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
 
@@ -32,6 +34,18 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 }  // namespace rheoband::cli
 
 int main(int argc, char** argv) {
+  // MPI when launched by mpirun or srun (coupling/mpi_ensemble.hpp); finalized when main returns
+  const rheoband::coupling::ensemble::Session mpi(argc, argv);
+  if (rheoband::coupling::ensemble::ranks() > 1) {
+    const std::string command = argc > 1 ? argv[1] : "";
+    if (command != "flowcurve" && command != "surface") {
+      if (rheoband::coupling::ensemble::isOutputRank()) {
+        std::fprintf(stderr, "rheoband: error: '%s' runs in one process; mpirun -n K spreads the runs of flowcurve and surface\n",
+                     command.c_str());
+      }
+      return 2;
+    }
+  }
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
   app.require_subcommand(1);
   rheoband::cli::registerShear(app);

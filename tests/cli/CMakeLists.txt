@@ -32,3 +32,11 @@ if(RHEOBAND_OBSERVABLES AND RHEOBAND_LMP AND RHEOBAND_MPIRUN)
                    ${RHEOBAND_LMP} ${PROJECT_SOURCE_DIR}/examples/paper_banding.toml)
   set_tests_properties(cli_paper_banding_export PROPERTIES LABELS unit TIMEOUT 300)
 endif()
+
+# Ensembles over MPI: the single process's files under mpirun -n 2 and an oversubscribed -n 3.
+get_property(rheoband_have_mpi GLOBAL PROPERTY RHEOBAND_HAVE_MPI)
+if(rheoband_have_mpi AND RHEOBAND_MPIRUN)
+  add_test(NAME cli_mpi_ensemble
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ensemble.sh $<TARGET_FILE:rheoband> ${RHEOBAND_MPIRUN})
+  set_tests_properties(cli_mpi_ensemble PROPERTIES LABELS unit TIMEOUT 600)
+endif()
