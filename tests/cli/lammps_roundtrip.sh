@@ -81,6 +81,30 @@ grep -q "on 2 procs" "$work/export_mpi/log.lammps" || { echo "mpirun -n 2 did no
 /usr/bin/python3 "$peer" "$work/export" "$work/import/summary.json"
 /usr/bin/python3 "$peer" "$work/export_mpi" "$work/import_mpi/summary.json"
 
+# compare takes the imported run like one of `band`: a row at its rate with its stress
+cat >"$work/predict.toml" <<'TOML'
+[continuum]
+height = 10.0
+rates = [0.02]
+kappa = 1e-2
+[continuum.flow_curve]
+model = "cubic"
+sigma_star = 1.0
+a = 1.0
+delta = 1.0
+g_m = 2.0
+TOML
+"$rheoband" predict "$work/predict.toml" --out "$work/predict" >/dev/null 2>&1
+"$rheoband" compare --predict "$work/predict" --band "$work/import" --out "$work/compare" >/dev/null
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+w = sys.argv[1]
+rows = json.load(open(f"{w}/compare/summary.json"))["comparison"]
+imported = json.load(open(f"{w}/import/summary.json"))
+assert len(rows) == 1 and rows[0]["rate"] == 0.02, rows
+assert rows[0]["measured_stress"]["mean"] == imported["points"][0]["stress_xy"]["mean"], rows[0]["measured_stress"]
+PY
+
 # the same scene and seed: the same export, byte for byte
 "$rheoband" export lammps "${scene[@]}" --out "$work/again" >/dev/null
 for f in in.lammps data.lammps potential.table rheoband_export.json; do
