@@ -11,6 +11,7 @@ if(RHEOBAND_OBSERVABLES)
   add_rheoband_test(test_prediction_vs_measurement SOURCES test_prediction_vs_measurement.cpp
                     LIBS rheoband_coupling)
   add_rheoband_test(test_band_fraction SOURCES test_band_fraction.cpp LIBS rheoband_coupling)
+  add_rheoband_test(test_lammps_export SOURCES test_lammps_export.cpp LIBS rheoband_coupling)
 endif()
 # The paper-parameter checks on synthetic campaigns with known verdicts.
 add_rheoband_test(test_paper_checks SOURCES test_paper_checks.cpp LIBS rheoband_coupling)
