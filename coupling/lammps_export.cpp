@@ -239,6 +239,14 @@ LammpsExport planLammpsExport(const Scene& scene) {
         "export each rate with --set shear.rate=R",
         scene.has("band.rates") ? "band.rates" : "shear.rates", b.rates.size()));
   }
+  if (scene.has("surface.phis")) {
+    throw std::invalid_argument(
+        "scene key surface.phis: an export is one run at system.phi; export each with --set system.phi=PHI");
+  }
+  if (const auto seeds = scene.integer("flowcurve.seeds", 1, closed(1, 100)); seeds > 1) {
+    throw std::invalid_argument(fmt::format(
+        "scene key flowcurve.seeds = {}: an export is one run; export each seed with --set system.seed=S", seeds));
+  }
   for (const char* key : {"observables.structure_factor", "observables.non_affine"}) {
     if (scene.boolean(key, false)) {
       throw std::invalid_argument(fmt::format(

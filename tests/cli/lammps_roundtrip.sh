@@ -116,6 +116,8 @@ head -n 40 "$work/export/series_00.dat" >"$work/short" && mv "$work/short" "$wor
 expect_error "series_00.dat" "incomplete" -- "$rheoband" import lammps "$work/export" --out "$work/cut"
 expect_error "shear.rates" -- "$rheoband" export lammps --set "shear.rates=[0.01,0.02]" --out "$work/x"
 expect_error "band.seeds" -- "$rheoband" export lammps --set band.seeds=2 --out "$work/x"
+expect_error "flowcurve.seeds" -- "$rheoband" export lammps --set flowcurve.seeds=2 --out "$work/x"
+expect_error "surface.phis" -- "$rheoband" export lammps --set "surface.phis=[0.7,0.8]" --out "$work/x"
 expect_error "observables.structure_factor" -- "$rheoband" export lammps --set observables.structure_factor=true --out "$work/x"
 expect_error "rheoband_export.json" -- "$rheoband" import lammps "$work" --out "$work/x"
 echo "lammps round trip: ok"
