@@ -73,16 +73,4 @@ HalfProfile analyzeHalfPeriod(const std::vector<double>& g, double h) {
   return a;
 }
 
-double periodicWidth(const std::vector<double>& g, double h, int interfaces) {
-  const auto [mn, mx] = std::minmax_element(g.begin(), g.end());
-  const double amp = *mx - *mn;
-  if (!(amp > 0.0) || interfaces <= 0) return 0.0;
-  double integral = 0.0;
-  for (double v : g) {
-    const double x = (2.0 * v - *mx - *mn) / amp;
-    integral += h * (1.0 - x * x);
-  }
-  return 0.5 * integral / interfaces;
-}
-
 }  // namespace rheoband::continuum

@@ -15,8 +15,4 @@ struct HalfProfile {
 };
 HalfProfile analyzeHalfPeriod(const std::vector<double>& g, double h);
 
-// Interface width by the integral rule over a full periodic profile with `interfaces` interfaces,
-// plateaus taken as the extreme values.
-double periodicWidth(const std::vector<double>& g, double h, int interfaces);
-
 }  // namespace rheoband::continuum

@@ -155,16 +155,6 @@ std::vector<double> seededPerturbation(int cells, std::uint64_t seed, int modes)
   return p;
 }
 
-std::vector<double> periodicStresses(const SteadyProblem& problem, const std::vector<double>& g) {
-  const int n = static_cast<int>(g.size());
-  StressStencil stencil(*problem.curve, problem.gradient, problem.height / n);
-  Periodic per{&stencil, n, std::vector<double>(n + 4), std::vector<double>(n)};
-  std::copy(g.begin(), g.end(), per.gExt.begin() + 2);
-  per.wrap();
-  per.fillStresses();
-  return per.s;
-}
-
 std::vector<double> crossings(const std::vector<double>& g, double height, double level) {
   const int n = static_cast<int>(g.size());
   const double h = height / n;

@@ -58,9 +58,6 @@ TransientResult relaxConstrained(const SteadyProblem& problem, std::vector<doubl
 TransientResult integrateMomentum(const SteadyProblem& problem, std::vector<double> g0,
                                   const TransientOptions& options);
 
-// Cell stresses of a periodic profile (fourth order), for diagnostics and tests.
-std::vector<double> periodicStresses(const SteadyProblem& problem, const std::vector<double>& g);
-
 // Positions in [0, L) where a periodic profile crosses `level` (cubic interpolation).
 std::vector<double> crossings(const std::vector<double>& g, double height, double level);
 

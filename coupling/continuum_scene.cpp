@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <set>
 #include <memory>
 #include <stdexcept>
 
@@ -136,27 +135,6 @@ std::string continuumModelName(ContinuumModel model) {
     case ContinuumModel::kAuto: break;
   }
   return "auto";
-}
-
-const std::vector<std::string>& continuumSceneKeys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {
-        "continuum.height",        "continuum.rate",       "continuum.rates",
-        "continuum.kappa",         "continuum.kappa_form", "continuum.kappa_slope",
-        "continuum.cells",         "continuum.cells_per_width", "continuum.band_pairs",
-        "continuum.tolerance",     "continuum.clustering", "continuum.cluster_width",
-        "continuum.flow_curve.model", "continuum.flow_curve.file",
-        "continuum.phi",           "continuum.kappa_phi",  "continuum.model",
-        "continuum.bootstrap_samples", "continuum.bootstrap_seed",
-    };
-    std::set<std::string> params;
-    for (const auto& [model, list] : continuum::flowCurveModels()) {
-      for (const auto& p : list) params.insert(p.name);
-    }
-    for (const auto& p : params) k.push_back("continuum.flow_curve." + p);
-    return k;
-  }();
-  return keys;
 }
 
 ContinuumScene readContinuumScene(const Scene& scene) {

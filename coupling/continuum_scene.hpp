@@ -49,9 +49,6 @@ continuum::SurfaceGrid loadSurfaceFile(const std::string& path);
 // A fitted curve seen through the continuum's flow-curve interface (for resampled predictions).
 std::shared_ptr<const continuum::FlowCurve> asContinuumCurve(std::unique_ptr<FittedCurve> fit);
 
-// The keys readContinuumScene reads (for knownSceneKeys).
-const std::vector<std::string>& continuumSceneKeys();
-
 Json continuumCurveJson(const continuum::FlowCurve& curve);
 
 }  // namespace rheoband::coupling

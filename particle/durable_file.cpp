@@ -60,17 +60,6 @@ void writeFileSynced(const std::string& path, std::string_view bytes) {
   }
 }
 
-void syncFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail("open", path, errno);
-  if (::fsync(fd) != 0) {
-    const int error = errno;
-    ::close(fd);
-    fail("sync", path, error);
-  }
-  ::close(fd);
-}
-
 void renameSynced(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0) {
     throw std::runtime_error(

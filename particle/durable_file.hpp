@@ -12,9 +12,6 @@ namespace rheoband::particle {
 // Writes `bytes` to `path` (created or truncated) and syncs it; on failure removes it and throws.
 void writeFileSynced(const std::string& path, std::string_view bytes);
 
-// Flushes an existing file to the disk (for files a library wrote); throws on failure.
-void syncFile(const std::string& path);
-
 // Renames `from` over `to` and syncs the folder of `to`; throws on failure.
 void renameSynced(const std::string& from, const std::string& to);
 

@@ -23,13 +23,6 @@ struct TimeSeries {
     return names.size();
   }
   const std::vector<double>& operator[](const std::string& name) const { return values.at(index(name)); }
-  void truncate(std::size_t n) {
-    step.resize(n);
-    time.resize(n);
-    strain.resize(n);
-    offset.resize(n);
-    for (auto& v : values) v.resize(n);
-  }
 };
 
 }  // namespace rheoband::particle
