@@ -54,9 +54,31 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+include(GNUInstallDirs)  # the install directories the targets' include paths name
 add_subdirectory(particle)
 add_subdirectory(continuum)
 add_subdirectory(coupling)
+
+# Install: the program, the three libraries with their headers under include/rheoband, the
+# plotting scripts `rheoband plot` runs, and a CMake package (find_package(rheoband CONFIG)
+# gives rheoband::particle, rheoband::continuum, rheoband::coupling).
+include(CMakePackageConfigHelpers)
+set(RHEOBAND_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/rheoband)
+install(TARGETS rheoband_particle rheoband_continuum rheoband_coupling EXPORT rheobandTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS rheoband RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY particle continuum coupling DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rheoband
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE)
+install(FILES examples/plot_pipeline.py examples/plot_flowcurve.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/rheoband)
+install(EXPORT rheobandTargets NAMESPACE rheoband:: DESTINATION ${RHEOBAND_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/rheobandConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/rheobandConfig.cmake INSTALL_DESTINATION ${RHEOBAND_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rheobandConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rheobandConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/rheobandConfigVersion.cmake DESTINATION ${RHEOBAND_INSTALL_CMAKEDIR})
 
 if(RHEOBAND_BUILD_TESTS)
   enable_testing()

@@ -14,10 +14,12 @@ add_library(rheoband_continuum
   two_field_steady.cpp
   two_field_transient.cpp
 )
-target_include_directories(rheoband_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(rheoband_continuum PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rheoband>)
+set_target_properties(rheoband_continuum PROPERTIES EXPORT_NAME continuum)
 target_link_libraries(rheoband_continuum
   PRIVATE SUNDIALS::kinsol SUNDIALS::ida SUNDIALS::cvode SUNDIALS::nvecserial
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
           SUNDIALS::sunlinsolklu SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           PkgConfig::FFTW3 Eigen3::Eigen
-          rheoband_warnings)
+          $<BUILD_INTERFACE:rheoband_warnings>)

@@ -20,10 +20,12 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/examples/shear_default.toml ${PROJECT_SOURCE_DIR}/examples/pipeline_default.toml)
 configure_file(default_scenes.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scenes.cpp @ONLY)
 target_sources(rheoband_coupling PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_scenes.cpp)
-target_include_directories(rheoband_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rheoband_coupling PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rheoband>)
+set_target_properties(rheoband_coupling PROPERTIES EXPORT_NAME coupling)
 target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_continuum
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen fmt::fmt
-  PRIVATE rheoband_warnings HDF5::HDF5 OpenMP::OpenMP_CXX)
+  PRIVATE $<BUILD_INTERFACE:rheoband_warnings> HDF5::HDF5 OpenMP::OpenMP_CXX)
 
 add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp cli/cmd_surface.cpp)
 # The validation suite against the paper (coupling/validate.cpp) and `rheoband validate`.
@@ -43,7 +45,11 @@ target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 # Observables on existing LAMMPS dumps: `rheoband analyze`.
 if(RHEOBAND_OBSERVABLES)
   target_sources(rheoband_coupling PRIVATE band.cpp band_fraction.cpp pipeline.cpp)
-  target_compile_definitions(rheoband_coupling PRIVATE RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp cli/cmd_compare.cpp)
+  target_sources(rheoband PRIVATE cli/cmd_analyze.cpp cli/cmd_band.cpp cli/cmd_pipeline.cpp cli/cmd_compare.cpp
+    cli/cmd_plot.cpp)
+  # `rheoband plot` finds the plotting script in share/rheoband beside the installed program, and
+  # in a build tree in the source tree's examples/.
+  set_source_files_properties(cli/cmd_plot.cpp PROPERTIES
+    COMPILE_DEFINITIONS RHEOBAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_definitions(rheoband PRIVATE RHEOBAND_HAVE_ANALYZE)
 endif()

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -392,12 +391,6 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   summary["scene"] = scene.toToml();
   writeJsonFile((out / "compare").string(), Json{{"comparison", comparison}});
   writeJsonFile(out.string(), summary);
-  // figures (optional: Debian's python3 with matplotlib and h5py)
-  const fs::path script = fs::path(RHEOBAND_SOURCE_DIR) / "examples" / "plot_pipeline.py";
-  if (fs::exists("/usr/bin/python3") && fs::exists(script)) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null 2>&1", script.string(), out.string());
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "pipeline: figures failed (%s)\n", cmd.c_str());
-  }
   return summary;
 }
 

@@ -23,9 +23,11 @@ add_library(rheoband_particle
 set_source_files_properties(simd_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
 set_source_files_properties(simd_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
   "-mavx2;-mavx512f;-mavx512vl")
-target_include_directories(rheoband_particle PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rheoband_particle PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/rheoband>)
+set_target_properties(rheoband_particle PROPERTIES EXPORT_NAME particle)
 target_link_libraries(rheoband_particle PUBLIC OpenMP::OpenMP_CXX Threads::Threads HDF5::HDF5
-  PRIVATE rheoband_warnings fmt::fmt)
+  PRIVATE $<BUILD_INTERFACE:rheoband_warnings> fmt::fmt)
 # Opt-in (RHEOBAND_NATIVE): the engine's other loops for the build machine's CPU; the binary then
 # runs only on CPUs like it. Not the observables: GCC 12 warns falsely inside its AVX-512 headers
 # when Eigen code is built so.

@@ -10,7 +10,7 @@ function(add_rheoband_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir particle observables continuum coupling cli validation)
+foreach(dir particle observables continuum coupling cli validation install)
   if(dir STREQUAL "observables" AND NOT RHEOBAND_OBSERVABLES)
     continue()
   endif()

@@ -1,4 +1,5 @@
-// rheoband pipeline [SCENE]: flow curve, fit, large runs, prediction, comparison.
+// rheoband pipeline [SCENE]: flow curve, fit, large runs, prediction, comparison, then the
+// figures (`rheoband plot`).
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -72,6 +73,10 @@ void registerPipeline(CLI::App& app) {
     const coupling::Scene scene = loadScene(cmd->common, coupling::defaultPipelineScene());
     const auto summary = coupling::runPipeline(scene, cmd->common.out, cmd->fresh);
     printTable(summary);
+    // The results are complete; the figures are an extra step that may be missing.
+    if (const auto failure = drawPipelineFigures(cmd->common.out))
+      std::fprintf(stderr, "pipeline: %s; the results in '%s' are complete\n", failure->c_str(),
+                   cmd->common.out.c_str());
   });
 }
 

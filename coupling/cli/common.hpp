@@ -1,5 +1,6 @@
 #pragma once
 // What every subcommand shares: a scene file, --set overrides, --out.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,5 +34,11 @@ void registerFit(CLI::App& app);
 void registerPredict(CLI::App& app);
 void registerAnalyze(CLI::App& app);
 void registerValidate(CLI::App& app);
+void registerPlot(CLI::App& app);
+
+// The figures of a pipeline output folder (cmd_plot.cpp): nothing when they were drawn, else the
+// one-line reason there are none (no python3, no matplotlib, the script failed). Throws
+// std::invalid_argument when `dir` is not a pipeline output folder.
+std::optional<std::string> drawPipelineFigures(const std::string& dir);
 
 }  // namespace rheoband::cli

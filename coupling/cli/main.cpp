@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   rheoband::cli::registerBand(app);
   rheoband::cli::registerPipeline(app);
   rheoband::cli::registerCompare(app);
+  rheoband::cli::registerPlot(app);
 #endif
   try {  // RHEOBAND_SIMD is checked before any work: a path this CPU lacks is an input error
     rheoband::particle::engineSimdPath();

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The pipeline on a tiny scene (seconds): every step runs, every file is written, and the files
 # round-trip: `rheoband compare` on the written predict/ and band/ gives the pipeline's table,
-# and `rheoband fit` on the written flow curve gives the same fit. Bad input at a step (a flow
-# curve with too few rates) fails with exit 2 and leaves earlier results untouched.
+# and `rheoband fit` on the written flow curve gives the same fit. The figures are a step of their
+# own (`rheoband plot`) that needs python3 with matplotlib. Bad input at a step (a flow curve with
+# too few rates) fails with exit 2 and leaves earlier results untouched.
 set -eu
 rheoband=$1
 work=$(mktemp -d)
@@ -80,6 +81,34 @@ for key in ["within_2se", "seeds_to_resolve_0.05", "measured_phi_low", "measured
     assert key in row, key
 print("pipeline files round-trip")
 PY
+# the figures: drawn by the pipeline; `rheoband plot` without python3 or without matplotlib says
+# so in one line (exit 3) and leaves the results as they were; the pipeline then still exits 0
+for f in flow_curve.png band_profiles.png fraction_vs_rate.png; do
+  [ -s "$work/p/$f" ] || { echo "FAIL: figure $f missing"; exit 1; }
+done
+results() { (cd "$work/p" && find . -type f ! -name '*.png' | sort | xargs md5sum); }
+before=$(results)
+printf '#!/bin/sh\nexit 1\n' >"$work/no_matplotlib"
+chmod +x "$work/no_matplotlib"
+set +e
+RHEOBAND_PYTHON=/nonexistent/python3 "$rheoband" plot "$work/p" >/dev/null 2>"$work/err1"
+s1=$?
+RHEOBAND_PYTHON="$work/no_matplotlib" "$rheoband" plot "$work/p" >/dev/null 2>"$work/err2"
+s2=$?
+"$rheoband" plot "$work/p/fit" >/dev/null 2>"$work/err3"
+s3=$?
+RHEOBAND_PYTHON=/nonexistent/python3 "$rheoband" pipeline "$work/tiny.toml" --out "$work/p" >/dev/null 2>"$work/err4"
+s4=$?
+set -e
+[ "$s1" -eq 3 ] && [ "$(wc -l <"$work/err1")" -eq 1 ] && grep -q "no figures: /nonexistent/python3 is missing" "$work/err1" ||
+  { echo "FAIL: plot without python3 exited $s1"; cat "$work/err1"; exit 1; }
+[ "$s2" -eq 3 ] && [ "$(wc -l <"$work/err2")" -eq 1 ] && grep -q "has no matplotlib or h5py" "$work/err2" ||
+  { echo "FAIL: plot without matplotlib exited $s2"; cat "$work/err2"; exit 1; }
+[ "$s3" -eq 2 ] && [ "$(wc -l <"$work/err3")" -eq 1 ] && grep -q "is not the output folder of" "$work/err3" ||
+  { echo "FAIL: plot of a fit folder exited $s3"; cat "$work/err3"; exit 1; }
+[ "$(results)" = "$before" ] || { echo "FAIL: plot changed the results"; exit 1; }
+[ "$s4" -eq 0 ] && [ "$(grep -c "no figures" "$work/err4")" -eq 1 ] && [ -s "$work/p/summary.json" ] ||
+  { echo "FAIL: pipeline without python3 exited $s4"; cat "$work/err4"; exit 1; }
 # too few rates for the fit: exit 2, the earlier fit untouched
 before=$(md5sum "$work/p/fit/summary.json")
 printf '{"points": [{"rate": 1e-3, "stress_xy": {"mean": 1e-3, "sem": 1e-4}}]}\n' >"$work/few.json"
@@ -113,4 +142,4 @@ s = [two["points"][k]["stress_xy"]["mean"] for k in (0, 2)]
 assert abs(rows[0]["measured_stress"]["mean"] - 0.5 * (s[0] + s[1])) <= 1e-15 * abs(s[0])
 print("band seeds round-trip")
 PY
-echo "3 passed, 0 failed"
+echo "4 passed, 0 failed"
