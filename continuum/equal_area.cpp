@@ -79,6 +79,30 @@ double safeNewton(F&& f, D&& df, double a, double b) {
 
 }  // namespace
 
+std::vector<DecreasingInterval> decreasingIntervals(const std::function<double(double)>& slope,
+                                                    const std::vector<double>& rates) {
+  std::vector<bool> negative(rates.size());
+  for (std::size_t i = 0; i < rates.size(); ++i) negative[i] = slope(rates[i]) < 0.0;
+  std::vector<DecreasingInterval> runs;
+  std::size_t i = 0;
+  while (i < rates.size()) {
+    if (!negative[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t k = i;
+    while (k + 1 < rates.size() && negative[k + 1]) ++k;
+    DecreasingInterval run;
+    run.lowOpen = i == 0;
+    run.highOpen = k + 1 == rates.size();
+    run.low = run.lowOpen ? rates[i] : bisect(slope, rates[i - 1], rates[i]);
+    run.high = run.highOpen ? rates[k] : bisect(slope, rates[k], rates[k + 1]);
+    runs.push_back(run);
+    i = k + 1;
+  }
+  return runs;
+}
+
 double weightedArea(const FlowCurve& curve, const Gradient& gradient, double stress, double a,
                     double b) {
   // 8-point Gauss-Legendre on 64 panels: the integrand is smooth, the sum is exact to ~1e-14.
@@ -124,21 +148,14 @@ std::optional<Binodal> equalAreaPair(const FlowCurve& curve, const Gradient& gra
   std::merge(lin.begin(), lin.end(), logs.begin(), logs.end(), gs.begin());
   gs.erase(std::unique(gs.begin(), gs.end()), gs.end());
 
-  // First local maximum, then the local minimum after it.
-  auto slope = [&](double g) { return curve.slope(g); };
-  double gMax = std::numeric_limits<double>::quiet_NaN();
-  double gMin = gMax;
-  for (std::size_t i = 1; i < gs.size(); ++i) {
-    const double s0 = slope(gs[i - 1]);
-    const double s1 = slope(gs[i]);
-    if (std::isnan(gMax)) {
-      if (s0 > 0.0 && s1 <= 0.0) gMax = bisect(slope, gs[i - 1], gs[i]);
-    } else if (s0 < 0.0 && s1 >= 0.0) {
-      gMin = bisect(slope, gs[i - 1], gs[i]);
-      break;
-    }
-  }
-  if (std::isnan(gMax) || std::isnan(gMin)) return std::nullopt;
+  // The first local maximum and the local minimum after it: the first decreasing run that
+  // starts inside the scan; none when that run reaches the end of the scan.
+  const auto runs = decreasingIntervals([&](double g) { return curve.slope(g); }, gs);
+  const auto first = std::find_if(runs.begin(), runs.end(),
+                                  [](const DecreasingInterval& r) { return !r.lowOpen; });
+  if (first == runs.end() || first->highOpen) return std::nullopt;
+  const double gMax = first->low;
+  const double gMin = first->high;
 
   const double sTop = curve.stress(gMax);
   const double sBottom = std::max(curve.stress(gMin), curve.stress(scanLo));

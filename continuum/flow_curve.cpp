@@ -87,13 +87,14 @@ HerschelBulkleyCurve::HerschelBulkleyCurve(double sigmaY, double k, double n,
 double HerschelBulkleyCurve::stress(double g) const {
   if (g <= 0.0) return 0.0;
   const double core = sigmaY_ + k_ * std::pow(g, n_) + sigmaStatic_ * std::exp(-g / gc_);
-  return core * -std::expm1(-g / eps_);
+  return eps_ > 0.0 ? core * -std::expm1(-g / eps_) : core;
 }
 double HerschelBulkleyCurve::slope(double g) const {
   if (g <= 0.0) return (sigmaY_ + sigmaStatic_) / eps_;
-  const double core = sigmaY_ + k_ * std::pow(g, n_) + sigmaStatic_ * std::exp(-g / gc_);
   const double coreSlope =
       k_ * n_ * std::pow(g, n_ - 1.0) - sigmaStatic_ / gc_ * std::exp(-g / gc_);
+  if (!(eps_ > 0.0)) return coreSlope;
+  const double core = sigmaY_ + k_ * std::pow(g, n_) + sigmaStatic_ * std::exp(-g / gc_);
   return coreSlope * -std::expm1(-g / eps_) + core * std::exp(-g / eps_) / eps_;
 }
 std::map<std::string, double> HerschelBulkleyCurve::parameters() const {
@@ -109,22 +110,40 @@ std::map<std::string, double> BagnoldCurve::parameters() const {
   return {{"eta", eta_}, {"B", b_}};
 }
 
+double AttractiveDecay::stress(double g) const {
+  const double x = std::pow(std::max(g, 0.0) * tauA, m);
+  return sigmaA / (1.0 + x);
+}
+double AttractiveDecay::slope(double g) const {
+  if (!(g > 0.0)) return 0.0;
+  const double x = std::pow(g * tauA, m);
+  return -sigmaA * m * x / (g * (1.0 + x) * (1.0 + x));
+}
+
 CompositeCurve::CompositeCurve(double sigmaA, double tauA, double m, double eta, double b)
-    : sigmaA_(sigmaA), tauA_(tauA), m_(m), eta_(eta), b_(b) {}
+    : attractive_{sigmaA, tauA, m}, eta_(eta), b_(b) {}
 double CompositeCurve::stress(double g) const {
-  const double x = std::pow(std::max(g, 0.0) * tauA_, m_);
-  return sigmaA_ / (1.0 + x) + eta_ * g + b_ * g * std::abs(g);
+  return attractive_.stress(g) + eta_ * g + b_ * g * std::abs(g);
 }
 double CompositeCurve::slope(double g) const {
-  double attractive = 0.0;
-  if (g > 0.0) {
-    const double x = std::pow(g * tauA_, m_);
-    attractive = -sigmaA_ * m_ * x / (g * (1.0 + x) * (1.0 + x));
-  }
-  return attractive + eta_ + 2.0 * b_ * std::abs(g);
+  return attractive_.slope(g) + eta_ + 2.0 * b_ * std::abs(g);
 }
 std::map<std::string, double> CompositeCurve::parameters() const {
-  return {{"sigma_a", sigmaA_}, {"tau_a", tauA_}, {"m", m_}, {"eta", eta_}, {"B", b_}};
+  return {{"sigma_a", attractive_.sigmaA}, {"tau_a", attractive_.tauA}, {"m", attractive_.m},
+          {"eta", eta_}, {"B", b_}};
+}
+
+AttractivePowerCurve::AttractivePowerCurve(double sigmaA, double tauA, double m, double k, double n)
+    : attractive_{sigmaA, tauA, m}, k_(k), n_(n) {}
+double AttractivePowerCurve::stress(double g) const {
+  return attractive_.stress(g) + k_ * std::pow(g, n_);
+}
+double AttractivePowerCurve::slope(double g) const {
+  return attractive_.slope(g) + k_ * n_ * std::pow(g, n_ - 1.0);
+}
+std::map<std::string, double> AttractivePowerCurve::parameters() const {
+  return {{"sigma_a", attractive_.sigmaA}, {"tau_a", attractive_.tauA}, {"m", attractive_.m},
+          {"k", k_}, {"n", n_}};
 }
 
 RangedCurve::RangedCurve(std::shared_ptr<const FlowCurve> inner, double lo, double hi)

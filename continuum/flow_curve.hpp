@@ -55,7 +55,8 @@ class BumpCurve final : public FlowCurve {
 // Herschel-Bulkley sigma = sigma_y + k g^n, optionally with a static overshoot
 // (sigma_s - sigma_y) exp(-g/g_c) that makes the flowing branch non-monotonic (a solid band at
 // g -> 0 coexisting with a flowing one). The yield stress needs a regularization: the whole
-// stress is multiplied by (1 - exp(-g/eps)) (Papanastasiou), eps = `regularization` > 0.
+// stress is multiplied by (1 - exp(-g/eps)) (Papanastasiou), eps = `regularization` > 0 in a
+// scene. eps = 0 is the bare form for g > 0 (the fit's "herschel_bulkley").
 class HerschelBulkleyCurve final : public FlowCurve {
  public:
   HerschelBulkleyCurve(double sigmaY, double k, double n, double regularization,
@@ -83,8 +84,17 @@ class BagnoldCurve final : public FlowCurve {
   double eta_, b_;
 };
 
+// The attractive plateau sigma_a / (1 + (g tau_a)^m), which decays once the shear breaks bonds
+// faster than they form (g tau_a >~ 1): the first term of the composite forms below.
+struct AttractiveDecay {
+  double sigmaA, tauA, m;
+  double stress(double g) const;  // 0 rates and below: sigma_a
+  double slope(double g) const;   // 0 rates and below: 0
+};
+
 // Attractive branch decaying with rate on top of a repulsive rise:
-// sigma = sigma_a / (1 + (g tau_a)^m) + eta g + B g^2 (docs/continuum.md, "Derivations").
+// sigma = sigma_a / (1 + (g tau_a)^m) + eta g + B g^2 (docs/continuum.md, "Derivations"); the
+// fit's "attractive_bagnold".
 class CompositeCurve final : public FlowCurve {
  public:
   CompositeCurve(double sigmaA, double tauA, double m, double eta, double b);
@@ -92,10 +102,27 @@ class CompositeCurve final : public FlowCurve {
   double slope(double g) const override;
   std::string name() const override { return "composite"; }
   std::map<std::string, double> parameters() const override;
-  double rateScale() const override { return 1.0 / tauA_; }
+  double rateScale() const override { return 1.0 / attractive_.tauA; }
 
  private:
-  double sigmaA_, tauA_, m_, eta_, b_;
+  AttractiveDecay attractive_;
+  double eta_, b_;
+};
+
+// The same attractive plateau on a power-law rise: sigma = sigma_a / (1 + (g tau_a)^m) + k g^n
+// for g > 0; the fit's "attractive_power".
+class AttractivePowerCurve final : public FlowCurve {
+ public:
+  AttractivePowerCurve(double sigmaA, double tauA, double m, double k, double n);
+  double stress(double g) const override;
+  double slope(double g) const override;
+  std::string name() const override { return "attractive_power"; }
+  std::map<std::string, double> parameters() const override;
+  double rateScale() const override { return 1.0 / attractive_.tauA; }
+
+ private:
+  AttractiveDecay attractive_;
+  double k_, n_;
 };
 
 // Restricts another curve to a data range (a fitted curve is trusted only where there was data).

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "particle/least_squares.hpp"
+
 namespace rheoband::coupling {
 namespace {
 
@@ -115,77 +117,27 @@ struct LmResult {
   int iterations = 0;
 };
 
-// Levenberg-Marquardt with Marquardt's diagonal scaling and Nielsen's damping update
-// (K. Madsen, H.B. Nielsen, O. Tingleff, "Methods for non-linear least squares problems", 2004).
+// Levenberg-Marquardt (particle/least_squares.hpp) in the internal coordinates p: the whitened
+// residuals of theta(p) and their Jacobian J_theta diag(d theta / d p).
 LmResult levenbergMarquardt(const FlowModel& model, const std::vector<FlowPoint>& pts,
                             const VectorXd& sigma, const VectorXd& theta0) {
-  constexpr int kMaxIterations = 300;
-  constexpr double kStepTol = 1e-11;  // in internal units: relative for log-parameters
-  constexpr double kChi2Tol = 1e-14;
+  auto residuals = [&](const VectorXd& p, VectorXd& r) {
+    const VectorXd theta = toPhysical(model, p);
+    return theta.allFinite() && evaluate(model, pts, sigma, theta, r, nullptr);
+  };
+  auto jacobian = [&](const VectorXd& p, MatrixXd& j) {
+    const VectorXd theta = toPhysical(model, p);
+    VectorXd r;
+    evaluate(model, pts, sigma, theta, r, &j);
+    j = j * internalJacobian(model, theta).asDiagonal();
+  };
+  const auto solution = particle::leastSquares(residuals, jacobian, toInternal(model, theta0),
+                                               static_cast<int>(pts.size()));
   LmResult res;
-  VectorXd p = toInternal(model, theta0);
-  VectorXd theta = theta0;
-  VectorXd r;
-  MatrixXd jTheta;
-  if (!evaluate(model, pts, sigma, theta, r, &jTheta)) return res;
-  MatrixXd j = jTheta * internalJacobian(model, theta).asDiagonal();
-  double chi2 = r.squaredNorm();
-  MatrixXd a = j.transpose() * j;
-  VectorXd g = j.transpose() * r;
-  double mu = 1e-3 * a.diagonal().maxCoeff();
-  if (!(mu > 0.0)) mu = 1e-3;
-  double nu = 2.0;
-  int it = 0;
-  for (; it < kMaxIterations; ++it) {
-    if (g.lpNorm<Eigen::Infinity>() <= 1e-15 * (1.0 + chi2)) {
-      res.converged = true;
-      break;
-    }
-    // Marquardt scaling; the floor keeps a parameter whose column vanishes (a log-parameter
-    // sliding to zero) from making the system singular.
-    VectorXd d = a.diagonal().cwiseMax(1e-12 * a.diagonal().maxCoeff() + 1e-300);
-    MatrixXd damped = a;
-    damped.diagonal() += mu * d;
-    const VectorXd h = damped.ldlt().solve(-g);
-    if (!h.allFinite()) break;
-    if (h.lpNorm<Eigen::Infinity>() <= kStepTol * (1.0 + p.lpNorm<Eigen::Infinity>())) {
-      res.converged = true;
-      break;
-    }
-    const VectorXd pNew = p + h;
-    const VectorXd thetaNew = toPhysical(model, pNew);
-    VectorXd rNew;
-    MatrixXd jNew;
-    const bool ok = thetaNew.allFinite() && evaluate(model, pts, sigma, thetaNew, rNew, &jNew);
-    const double chi2New = ok ? rNew.squaredNorm() : kInf;
-    // Predicted decrease of chi2 by the linear model: h^T A h + 2 mu h^T D h (>= 0).
-    const double predicted = h.dot(a * h) + 2.0 * mu * h.dot(d.cwiseProduct(h));
-    const double rho = ok ? (chi2 - chi2New) / predicted : -1.0;
-    if (rho > 0.0) {
-      const double decrease = chi2 - chi2New;
-      p = pNew;
-      theta = thetaNew;
-      r = rNew;
-      j = jNew * internalJacobian(model, theta).asDiagonal();
-      a = j.transpose() * j;
-      g = j.transpose() * r;
-      chi2 = chi2New;
-      mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
-      nu = 2.0;
-      if (decrease <= kChi2Tol * chi2 && rho > 0.5) {
-        res.converged = true;
-        ++it;
-        break;
-      }
-    } else {
-      mu *= nu;
-      nu *= 2.0;
-      if (!(mu < 1e300)) break;
-    }
-  }
-  res.theta = theta;
-  res.chi2 = chi2;
-  res.iterations = it;
+  res.theta = toPhysical(model, solution.x);
+  res.chi2 = chi2Of(model, pts, sigma, res.theta);
+  res.converged = solution.converged;
+  res.iterations = solution.iterations;
   return res;
 }
 
@@ -311,24 +263,6 @@ Json windowJson(const std::optional<WindowEstimate>& w) {
   return j;
 }
 
-double bisectRoot(const std::function<double(double)>& f, double a, double b) {
-  // f(a) and f(b) have opposite signs; bisect in log gdot.
-  double fa = f(a);
-  for (int k = 0; k < 200; ++k) {
-    const double m = std::sqrt(a * b);
-    if (!(m > a && m < b)) break;
-    const double fm = f(m);
-    if ((fm < 0.0) == (fa < 0.0)) {
-      a = m;
-      fa = fm;
-    } else {
-      b = m;
-    }
-    if (b - a <= 1e-15 * b) break;
-  }
-  return std::sqrt(a * b);
-}
-
 std::string describeInterval(double lo, double hi) {
   return fmt::format("[{:.6g}, {:.6g}]", lo, hi);
 }
@@ -391,38 +325,21 @@ std::optional<UnstableWindow> findUnstableWindow(const std::function<double(doub
                                                  double overlapLo, double overlapHi) {
   if (!(lo > 0.0 && hi > lo) || gridPoints < 2) return std::nullopt;
   std::vector<double> g(static_cast<std::size_t>(gridPoints));
-  std::vector<bool> neg(g.size());
   const double llo = std::log(lo);
   const double lhi = std::log(hi);
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    g[i] = i + 1 == g.size() ? hi
-                             : std::exp(llo + (lhi - llo) * static_cast<double>(i) /
-                                                  static_cast<double>(gridPoints - 1));
-    if (i == 0) g[i] = lo;
-    const double s = slope(g[i]);
-    neg[i] = s < 0.0;  // a NaN slope counts as stable
-  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    g[i] = i == 0             ? lo
+           : i + 1 == g.size() ? hi
+                               : std::exp(llo + (lhi - llo) * static_cast<double>(i) /
+                                                    static_cast<double>(gridPoints - 1));
   std::optional<UnstableWindow> best;
   double bestWidth = -1.0;
-  std::size_t i = 0;
-  while (i < g.size()) {
-    if (!neg[i]) {
-      ++i;
-      continue;
-    }
-    std::size_t k = i;
-    while (k + 1 < g.size() && neg[k + 1]) ++k;
-    UnstableWindow w;
-    w.lowOpen = i == 0;
-    w.highOpen = k + 1 == g.size();
-    w.low = w.lowOpen ? lo : bisectRoot(slope, g[i - 1], g[i]);
-    w.high = w.highOpen ? hi : bisectRoot(slope, g[k], g[k + 1]);
+  for (const auto& w : continuum::decreasingIntervals(slope, g)) {
     const double width = std::log(w.high / w.low);
     if (width > bestWidth && w.high >= overlapLo && w.low <= overlapHi) {
       bestWidth = width;
       best = w;
     }
-    i = k + 1;
   }
   return best;
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "continuum/equal_area.hpp"
 #include "coupling/fit_models.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/summary.hpp"
@@ -39,17 +40,12 @@ FitOptions fitOptionsFromScene(const Scene& scene);
 
 // A connected interval where the slope is negative. An end that is the search bound, not a root
 // of the slope, is `open`.
-struct UnstableWindow {
-  double low = 0.0;
-  double high = 0.0;
-  bool lowOpen = false;
-  bool highOpen = false;
-};
+using UnstableWindow = continuum::DecreasingInterval;
 
 // The widest (in log gdot) interval of negative slope inside [lo, hi] among those that overlap
 // [overlapLo, overlapHi] (the measured rates: a window wholly outside them is extrapolation),
-// located on a log grid of `gridPoints` and refined by bisection to relative precision ~1e-14.
-// Windows narrower than the grid spacing can be missed.
+// located on a log grid of `gridPoints` by continuum::decreasingIntervals, its ends bisected to
+// the last bit. Windows narrower than the grid spacing can be missed.
 std::optional<UnstableWindow> findUnstableWindow(
     const std::function<double(double)>& slope, double lo, double hi, int gridPoints = 400,
     double overlapLo = 0.0, double overlapHi = std::numeric_limits<double>::infinity());

@@ -10,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "continuum/flow_curve.hpp"
+
 namespace rheoband::coupling {
 namespace {
 
@@ -74,12 +76,12 @@ class HerschelBulkley final : public FlowModel {
   // give a regular optimum with a meaningful error bar instead of a log-parameter at -inf.
   std::vector<bool> positive() const override { return {false, true, true}; }
   bool nonMonotonicForm() const override { return false; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) + t(1) * std::pow(g, t(2));
+  // The continuum's form without its regularization (valid for g > 0).
+  static continuum::HerschelBulkleyCurve curve(const VectorXd& t) {
+    return continuum::HerschelBulkleyCurve(t(0), t(1), t(2), 0.0);
   }
-  double slope(double g, const VectorXd& t) const override {
-    return t(1) * t(2) * std::pow(g, t(2) - 1.0);
-  }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& t) const override {
     const double gn = std::pow(g, t(2));
     VectorXd d(3);
@@ -114,12 +116,11 @@ class Bagnold final : public FlowModel {
   }
   std::vector<bool> positive() const override { return std::vector<bool>(viscous_ ? 2 : 1, false); }
   bool nonMonotonicForm() const override { return false; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) * g * g + (viscous_ ? t(1) * g : 0.0);
+  continuum::BagnoldCurve curve(const VectorXd& t) const {
+    return continuum::BagnoldCurve(viscous_ ? t(1) : 0.0, t(0));
   }
-  double slope(double g, const VectorXd& t) const override {
-    return 2.0 * t(0) * g + (viscous_ ? t(1) : 0.0);
-  }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& /*t*/) const override {
     VectorXd d(viscous_ ? 2 : 1);
     d(0) = g * g;
@@ -149,15 +150,6 @@ class Attractive : public FlowModel {
     return u;
   }
   bool nonMonotonicForm() const override { return true; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) / (1.0 + std::pow(g * t(1), t(2))) + repulsive(g, t);
-  }
-  double slope(double g, const VectorXd& t) const override {
-    const double x = g * t(1);
-    const double d = 1.0 + std::pow(x, t(2));
-    // d/dg (x^m) = m tau x^(m-1): written without dividing by g so that g -> 0 stays finite.
-    return -t(0) * t(2) * t(1) * std::pow(x, t(2) - 1.0) / (d * d) + repulsiveSlope(g, t);
-  }
   VectorXd gradient(double g, const VectorXd& t) const override {
     const double x = g * t(1);
     const double q = std::pow(x, t(2));
@@ -171,8 +163,6 @@ class Attractive : public FlowModel {
   }
 
  protected:
-  virtual double repulsive(double g, const VectorXd& t) const = 0;
-  virtual double repulsiveSlope(double g, const VectorXd& t) const = 0;
   virtual void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const = 0;
 };
 
@@ -202,11 +192,14 @@ class AttractiveBagnold final : public Attractive {
     return guesses;
   }
 
- protected:
-  double repulsive(double g, const VectorXd& t) const override { return t(3) * g + t(4) * g * g; }
-  double repulsiveSlope(double g, const VectorXd& t) const override {
-    return t(3) + 2.0 * t(4) * g;
+  // The continuum's "composite" curve.
+  static continuum::CompositeCurve curve(const VectorXd& t) {
+    return continuum::CompositeCurve(t(0), t(1), t(2), t(3), t(4));
   }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
+
+ protected:
   void repulsiveGradient(double g, const VectorXd& /*t*/, VectorXd& grad) const override {
     grad(3) = g;
     grad(4) = g * g;
@@ -241,11 +234,13 @@ class AttractivePower final : public Attractive {
     return guesses;
   }
 
- protected:
-  double repulsive(double g, const VectorXd& t) const override { return t(3) * std::pow(g, t(4)); }
-  double repulsiveSlope(double g, const VectorXd& t) const override {
-    return t(3) * t(4) * std::pow(g, t(4) - 1.0);
+  static continuum::AttractivePowerCurve curve(const VectorXd& t) {
+    return continuum::AttractivePowerCurve(t(0), t(1), t(2), t(3), t(4));
   }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
+
+ protected:
   void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const override {
     const double gn = std::pow(g, t(4));
     grad(3) = gn;

@@ -1,8 +1,10 @@
 #pragma once
-// Constitutive forms sigma(gdot) fitted to MD flow curves (docs/fitting.md). Each form gives its
-// value, its analytic slope d sigma / d gdot and its analytic gradient with respect to the
-// parameters, and deterministic initial guesses computed from the data for the multi-start fit.
-// The forms are evaluated for gdot > 0 only; FittedCurve extends them to gdot <= 0.
+// Constitutive forms sigma(gdot) fitted to MD flow curves (docs/fitting.md). A form's value and
+// slope d sigma / d gdot are those of the continuum's curve of the same form
+// (continuum/flow_curve.hpp: HerschelBulkleyCurve, BagnoldCurve, CompositeCurve,
+// AttractivePowerCurve); the fit adds the analytic gradient with respect to the parameters and
+// deterministic initial guesses computed from the data for the multi-start fit. The forms are
+// evaluated for gdot > 0 only; FittedCurve extends them to gdot <= 0.
 #include <Eigen/Dense>
 #include <limits>
 #include <string>

@@ -10,4 +10,5 @@ target_sources(rheoband_particle PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/lammps_dump_reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gsd_reader.cpp
 )
-target_link_libraries(rheoband_particle PUBLIC PkgConfig::FFTW3 PRIVATE Eigen3::Eigen)
+# Eigen is public: particle/least_squares.hpp, the fits' solver, is a header on Eigen.
+target_link_libraries(rheoband_particle PUBLIC PkgConfig::FFTW3 Eigen3::Eigen)

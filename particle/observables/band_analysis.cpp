@@ -10,6 +10,8 @@
 
 #include <Eigen/Dense>
 
+#include "particle/least_squares.hpp"
+
 namespace rheoband::particle {
 
 namespace {
@@ -104,45 +106,42 @@ TanhPairFit fitTanhPair(const std::vector<double>& y, const std::vector<double>&
     }
     return s;
   };
-  double lambda = 1e-3;
-  double current = cost(p);
-  Matrix5 jtj;
-  for (int it = 0; it < options.maxIterations; ++it) {
-    jtj.setZero();
-    Vector5 jtr = Vector5::Zero();
+  // The model's domain: the centre is periodic, 0 <= h <= L/2 and w >= 1e-3 bins; the solver's
+  // trial points are evaluated at their projection onto it.
+  auto project = [&](const Eigen::VectorXd& x) {
+    Vector5 q = x;
+    q[2] = q[2] - length * std::floor(q[2] / length);
+    q[3] = std::clamp(q[3], 0.0, 0.5 * length);
+    q[4] = std::max(q[4], 1e-3 * dy);
+    return q;
+  };
+  std::vector<double> rootWeight(m);
+  for (std::size_t i = 0; i < m; ++i) rootWeight[i] = std::sqrt(ww[i]);
+  auto residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r) {
+    const Vector5 q = project(x);
+    for (std::size_t i = 0; i < m; ++i)
+      r(static_cast<Eigen::Index>(i)) = rootWeight[i] * (gg[i] - model(yy[i], q, length, nullptr));
+    return true;
+  };
+  auto jacobian = [&](const Eigen::VectorXd& x, Eigen::MatrixXd& j) {
+    const Vector5 q = project(x);
     Vector5 grad;
     for (std::size_t i = 0; i < m; ++i) {
-      const double r = gg[i] - model(yy[i], p, length, &grad);
-      jtj += ww[i] * grad * grad.transpose();
-      jtr += ww[i] * r * grad;
+      model(yy[i], q, length, &grad);
+      j.row(static_cast<Eigen::Index>(i)) = -rootWeight[i] * grad.transpose();
     }
-    bool improved = false;
-    for (int tries = 0; tries < 30 && !improved; ++tries) {
-      Matrix5 a = jtj;
-      for (int k = 0; k < 5; ++k) a(k, k) *= 1.0 + lambda;
-      Vector5 trial = p + a.ldlt().solve(jtr);
-      trial[2] = trial[2] - length * std::floor(trial[2] / length);
-      trial[3] = std::clamp(trial[3], 0.0, 0.5 * length);
-      trial[4] = std::max(trial[4], 1e-3 * dy);
-      const double c = cost(trial);
-      if (std::isfinite(c) && c <= current) {
-        const double drop = current - c;
-        p = trial;
-        improved = true;
-        lambda = std::max(lambda / 10.0, 1e-12);
-        if (drop <= 1e-12 * (current + 1e-300)) {
-          fit.converged = true;
-        }
-        current = c;
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!improved) fit.converged = true;  // no step lowers the cost: at a minimum
-    if (fit.converged) break;
-  }
+  };
+  LeastSquaresOptions solverOptions;
+  solverOptions.costTolerance = 1e-12;
+  solverOptions.stepTolerance = 1e-10;
+  solverOptions.maxEvaluations = options.maxEvaluations;
+  const LeastSquaresResult solution =
+      leastSquares(residuals, jacobian, Eigen::VectorXd(p), static_cast<int>(m), solverOptions);
+  p = project(solution.x);
+  const double current = cost(p);
+  fit.converged = solution.converged;
   // Covariance at the optimum.
-  jtj.setZero();
+  Matrix5 jtj = Matrix5::Zero();
   Vector5 grad;
   for (std::size_t i = 0; i < m; ++i) {
     model(yy[i], p, length, &grad);

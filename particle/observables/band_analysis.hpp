@@ -3,7 +3,7 @@
 // periodic tanh pair
 //   g(y) = g_lo + (g_hi - g_lo)/2 [tanh((y - y1)/w) - tanh((y - y2)/w)],  y1,2 = c -/+ h,
 // (summed over the images y + mL, m = -1, 0, 1, so the model is smooth across the boundary) by
-// Levenberg-Marquardt. The fluid (fast) band is centred at c and 2h wide; w is the interface
+// Levenberg-Marquardt (particle/least_squares.hpp). The fluid (fast) band is centred at c and 2h wide; w is the interface
 // width. Uncertainties come from the covariance of the fit: weighted by the profile's standard
 // errors when given (inflated by chi2/dof when that exceeds 1), else from the residual scatter.
 //
@@ -20,7 +20,7 @@ namespace rheoband::particle {
 struct BandOptions {
   double minContrast = 0.5;
   double minFraction = 0.05;
-  int maxIterations = 200;
+  int maxEvaluations = 2000;  // of the residuals by the least-squares solver
 };
 
 struct TanhPairFit {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "continuum/equal_area.hpp"
 #include "continuum/flow_curve.hpp"
@@ -22,9 +23,11 @@ TEST(FlowCurve, SlopesMatchCentralDifferences) {
   const HerschelBulkleyCurve hb(0.5, 1.2, 0.5, 1e-2, 0.3, 0.4);
   const BagnoldCurve bagnold(0.2, 1.5);
   const CompositeCurve composite(1.0, 2.0, 1.5, 0.1, 0.3);
+  const AttractivePowerCurve attractivePower(1.0, 2.0, 2.5, 0.3, 1.4);
+  const HerschelBulkleyCurve bareHb(0.5, 1.2, 0.5, 0.0);
   for (double g : {0.05, 0.3, 1.0, 2.7, 5.0}) {
-    for (const FlowCurve* c :
-         std::initializer_list<const FlowCurve*>{&cubic, &bump, &hb, &bagnold, &composite}) {
+    for (const FlowCurve* c : std::initializer_list<const FlowCurve*>{
+             &cubic, &bump, &hb, &bagnold, &composite, &attractivePower, &bareHb}) {
       expectSlopeMatches(*c, g);
     }
   }
@@ -44,6 +47,44 @@ TEST(FlowCurve, RegularizedYieldStressTendsToTheYieldStress) {
   EXPECT_NEAR(hb.stress(5e-3), 2.0 + std::sqrt(5e-3), 1e-12);
   EXPECT_DOUBLE_EQ(hb.stress(0.0), 0.0);
   EXPECT_DOUBLE_EQ(hb.parameters().at("regularization"), 1e-4);
+}
+
+TEST(FlowCurve, FitFormsHaveTheirFormulas) {
+  // The forms the fit uses: the bare Herschel-Bulkley (regularization 0) and attractive_power.
+  const HerschelBulkleyCurve bare(-1e-3, 5e-2, 0.5, 0.0);
+  const AttractivePowerCurve power(3e-3, 1e3, 2.0, 0.1, 1.5);
+  for (double g : {1e-4, 3e-3, 0.1}) {
+    EXPECT_NEAR(bare.stress(g), -1e-3 + 5e-2 * std::sqrt(g), 1e-17);
+    EXPECT_NEAR(bare.slope(g), 0.5 * 5e-2 / std::sqrt(g), 1e-15 / std::sqrt(g));
+    const double x = g * 1e3;
+    EXPECT_NEAR(power.stress(g), 3e-3 / (1.0 + x * x) + 0.1 * std::pow(g, 1.5), 1e-17);
+    EXPECT_NEAR(power.slope(g),
+                -3e-3 * 2.0 * x * 1e3 / ((1.0 + x * x) * (1.0 + x * x)) + 0.15 * std::sqrt(g),
+                1e-13);
+  }
+}
+
+TEST(DecreasingIntervals, RootsOfTheCubicSlopeAndOpenEnds) {
+  // sigma' = 3 (g - 2)^2 - 1 < 0 on (2 - 1/sqrt 3, 2 + 1/sqrt 3).
+  const CubicCurve c(1.0, 1.0, 1.0, 2.0);
+  auto slope = [&](double g) { return c.slope(g); };
+  std::vector<double> rates;
+  for (int i = 0; i <= 40; ++i) rates.push_back(0.1 * i);
+  const auto runs = decreasingIntervals(slope, rates);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_NEAR(runs[0].low, 2.0 - 1.0 / std::sqrt(3.0), 2e-15);
+  EXPECT_NEAR(runs[0].high, 2.0 + 1.0 / std::sqrt(3.0), 2e-15);
+  EXPECT_FALSE(runs[0].lowOpen || runs[0].highOpen);
+  // Samples starting inside the run: the low end is the first sample and open.
+  const auto inside = decreasingIntervals(slope, {2.0, 2.5, 3.0});
+  ASSERT_EQ(inside.size(), 1u);
+  EXPECT_TRUE(inside[0].lowOpen);
+  EXPECT_EQ(inside[0].low, 2.0);
+  EXPECT_FALSE(inside[0].highOpen);
+  // A NaN slope counts as stable: it splits a run.
+  auto holed = [&](double g) { return g == 2.0 ? std::nan("") : c.slope(g); };
+  EXPECT_EQ(decreasingIntervals(holed, {1.5, 1.8, 2.0, 2.2, 2.5}).size(), 2u);
+  EXPECT_TRUE(decreasingIntervals(slope, {0.0, 1.0, 3.0, 4.0}).empty());
 }
 
 TEST(FlowCurve, FactoryBuildsEveryModelAndChecksParameters) {
