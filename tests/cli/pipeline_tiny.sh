@@ -97,6 +97,7 @@ RHEOBAND_PYTHON="$work/no_matplotlib" "$rheoband" plot "$work/p" >/dev/null 2>"$
 s2=$?
 "$rheoband" plot "$work/p/fit" >/dev/null 2>"$work/err3"
 s3=$?
+after=$(results)
 RHEOBAND_PYTHON=/nonexistent/python3 "$rheoband" pipeline "$work/tiny.toml" --out "$work/p" >/dev/null 2>"$work/err4"
 s4=$?
 set -e
@@ -106,7 +107,7 @@ set -e
   { echo "FAIL: plot without matplotlib exited $s2"; cat "$work/err2"; exit 1; }
 [ "$s3" -eq 2 ] && [ "$(wc -l <"$work/err3")" -eq 1 ] && grep -q "is not the output folder of" "$work/err3" ||
   { echo "FAIL: plot of a fit folder exited $s3"; cat "$work/err3"; exit 1; }
-[ "$(results)" = "$before" ] || { echo "FAIL: plot changed the results"; exit 1; }
+[ "$after" = "$before" ] || { echo "FAIL: plot changed the results"; exit 1; }
 [ "$s4" -eq 0 ] && [ "$(grep -c "no figures" "$work/err4")" -eq 1 ] && [ -s "$work/p/summary.json" ] ||
   { echo "FAIL: pipeline without python3 exited $s4"; cat "$work/err4"; exit 1; }
 # too few rates for the fit: exit 2, the earlier fit untouched
