@@ -140,7 +140,9 @@ class Bagnold final : public FlowModel {
 
 // ---------------------------------------------------------------- attractive + repulsive
 // sigma_a / (1 + (g tau_a)^m) + repulsive(g). The attractive plateau sigma_a decays once the
-// shear breaks bonds faster than they form, g tau_a >~ 1; the repulsive branch rises.
+// shear breaks bonds faster than they form, g tau_a >~ 1; the repulsive branch rises. Value and
+// slope are those of the continuum's Curve (parameters sigma_a, tau_a, m and the two of the rise).
+template <class Curve>
 class Attractive : public FlowModel {
  public:
   std::vector<bool> positive() const override { return std::vector<bool>(5, true); }
@@ -150,6 +152,8 @@ class Attractive : public FlowModel {
     return u;
   }
   bool nonMonotonicForm() const override { return true; }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& t) const override {
     const double x = g * t(1);
     const double q = std::pow(x, t(2));
@@ -163,10 +167,12 @@ class Attractive : public FlowModel {
   }
 
  protected:
+  static Curve curve(const VectorXd& t) { return Curve(t(0), t(1), t(2), t(3), t(4)); }
   virtual void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const = 0;
 };
 
-class AttractiveBagnold final : public Attractive {
+// The continuum's "composite" curve.
+class AttractiveBagnold final : public Attractive<continuum::CompositeCurve> {
  public:
   std::string name() const override { return "attractive_bagnold"; }
   std::string formula() const override { return "sigma_a/(1 + (g*tau_a)^m) + eta*g + B*g^2"; }
@@ -192,13 +198,6 @@ class AttractiveBagnold final : public Attractive {
     return guesses;
   }
 
-  // The continuum's "composite" curve.
-  static continuum::CompositeCurve curve(const VectorXd& t) {
-    return continuum::CompositeCurve(t(0), t(1), t(2), t(3), t(4));
-  }
-  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
-  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
-
  protected:
   void repulsiveGradient(double g, const VectorXd& /*t*/, VectorXd& grad) const override {
     grad(3) = g;
@@ -206,7 +205,7 @@ class AttractiveBagnold final : public Attractive {
   }
 };
 
-class AttractivePower final : public Attractive {
+class AttractivePower final : public Attractive<continuum::AttractivePowerCurve> {
  public:
   std::string name() const override { return "attractive_power"; }
   std::string formula() const override { return "sigma_a/(1 + (g*tau_a)^m) + k*g^n"; }
@@ -233,12 +232,6 @@ class AttractivePower final : public Attractive {
     }
     return guesses;
   }
-
-  static continuum::AttractivePowerCurve curve(const VectorXd& t) {
-    return continuum::AttractivePowerCurve(t(0), t(1), t(2), t(3), t(4));
-  }
-  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
-  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
 
  protected:
   void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const override {
