@@ -10,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "continuum/flow_curve.hpp"
+
 namespace rheoband::coupling {
 namespace {
 
@@ -74,12 +76,12 @@ class HerschelBulkley final : public FlowModel {
   // give a regular optimum with a meaningful error bar instead of a log-parameter at -inf.
   std::vector<bool> positive() const override { return {false, true, true}; }
   bool nonMonotonicForm() const override { return false; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) + t(1) * std::pow(g, t(2));
+  // The continuum's form without its regularization (valid for g > 0).
+  static continuum::HerschelBulkleyCurve curve(const VectorXd& t) {
+    return continuum::HerschelBulkleyCurve(t(0), t(1), t(2), 0.0);
   }
-  double slope(double g, const VectorXd& t) const override {
-    return t(1) * t(2) * std::pow(g, t(2) - 1.0);
-  }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& t) const override {
     const double gn = std::pow(g, t(2));
     VectorXd d(3);
@@ -114,12 +116,11 @@ class Bagnold final : public FlowModel {
   }
   std::vector<bool> positive() const override { return std::vector<bool>(viscous_ ? 2 : 1, false); }
   bool nonMonotonicForm() const override { return false; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) * g * g + (viscous_ ? t(1) * g : 0.0);
+  continuum::BagnoldCurve curve(const VectorXd& t) const {
+    return continuum::BagnoldCurve(viscous_ ? t(1) : 0.0, t(0));
   }
-  double slope(double g, const VectorXd& t) const override {
-    return 2.0 * t(0) * g + (viscous_ ? t(1) : 0.0);
-  }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& /*t*/) const override {
     VectorXd d(viscous_ ? 2 : 1);
     d(0) = g * g;
@@ -139,7 +140,9 @@ class Bagnold final : public FlowModel {
 
 // ---------------------------------------------------------------- attractive + repulsive
 // sigma_a / (1 + (g tau_a)^m) + repulsive(g). The attractive plateau sigma_a decays once the
-// shear breaks bonds faster than they form, g tau_a >~ 1; the repulsive branch rises.
+// shear breaks bonds faster than they form, g tau_a >~ 1; the repulsive branch rises. Value and
+// slope are those of the continuum's Curve (parameters sigma_a, tau_a, m and the two of the rise).
+template <class Curve>
 class Attractive : public FlowModel {
  public:
   std::vector<bool> positive() const override { return std::vector<bool>(5, true); }
@@ -149,15 +152,8 @@ class Attractive : public FlowModel {
     return u;
   }
   bool nonMonotonicForm() const override { return true; }
-  double stress(double g, const VectorXd& t) const override {
-    return t(0) / (1.0 + std::pow(g * t(1), t(2))) + repulsive(g, t);
-  }
-  double slope(double g, const VectorXd& t) const override {
-    const double x = g * t(1);
-    const double d = 1.0 + std::pow(x, t(2));
-    // d/dg (x^m) = m tau x^(m-1): written without dividing by g so that g -> 0 stays finite.
-    return -t(0) * t(2) * t(1) * std::pow(x, t(2) - 1.0) / (d * d) + repulsiveSlope(g, t);
-  }
+  double stress(double g, const VectorXd& t) const override { return curve(t).stress(g); }
+  double slope(double g, const VectorXd& t) const override { return curve(t).slope(g); }
   VectorXd gradient(double g, const VectorXd& t) const override {
     const double x = g * t(1);
     const double q = std::pow(x, t(2));
@@ -171,12 +167,12 @@ class Attractive : public FlowModel {
   }
 
  protected:
-  virtual double repulsive(double g, const VectorXd& t) const = 0;
-  virtual double repulsiveSlope(double g, const VectorXd& t) const = 0;
+  static Curve curve(const VectorXd& t) { return Curve(t(0), t(1), t(2), t(3), t(4)); }
   virtual void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const = 0;
 };
 
-class AttractiveBagnold final : public Attractive {
+// The continuum's "composite" curve.
+class AttractiveBagnold final : public Attractive<continuum::CompositeCurve> {
  public:
   std::string name() const override { return "attractive_bagnold"; }
   std::string formula() const override { return "sigma_a/(1 + (g*tau_a)^m) + eta*g + B*g^2"; }
@@ -203,17 +199,13 @@ class AttractiveBagnold final : public Attractive {
   }
 
  protected:
-  double repulsive(double g, const VectorXd& t) const override { return t(3) * g + t(4) * g * g; }
-  double repulsiveSlope(double g, const VectorXd& t) const override {
-    return t(3) + 2.0 * t(4) * g;
-  }
   void repulsiveGradient(double g, const VectorXd& /*t*/, VectorXd& grad) const override {
     grad(3) = g;
     grad(4) = g * g;
   }
 };
 
-class AttractivePower final : public Attractive {
+class AttractivePower final : public Attractive<continuum::AttractivePowerCurve> {
  public:
   std::string name() const override { return "attractive_power"; }
   std::string formula() const override { return "sigma_a/(1 + (g*tau_a)^m) + k*g^n"; }
@@ -242,10 +234,6 @@ class AttractivePower final : public Attractive {
   }
 
  protected:
-  double repulsive(double g, const VectorXd& t) const override { return t(3) * std::pow(g, t(4)); }
-  double repulsiveSlope(double g, const VectorXd& t) const override {
-    return t(3) * t(4) * std::pow(g, t(4) - 1.0);
-  }
   void repulsiveGradient(double g, const VectorXd& t, VectorXd& grad) const override {
     const double gn = std::pow(g, t(4));
     grad(3) = gn;

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   rheoband::cli::registerCompare(app);
   rheoband::cli::registerExport(app);
   rheoband::cli::registerImport(app);
+  rheoband::cli::registerPlot(app);
 #endif
   try {  // RHEOBAND_SIMD is checked before any work: a path this CPU lacks is an input error
     rheoband::particle::engineSimdPath();
