@@ -25,6 +25,8 @@ void installInterruptHandlers() {
 
 int interruptSignal() { return g_signal; }
 
+void setInterruptSignal(int signal) { g_signal = signal; }
+
 Interrupted::Interrupted(int sig, long long atStep)
     : std::runtime_error(
           fmt::format("interrupted at step {}; rerun the same command to resume", atStep)),

@@ -12,6 +12,9 @@ void installInterruptHandlers();
 // The signal received (SIGINT or SIGTERM), or 0.
 int interruptSignal();
 
+// For tests: as if `signal` had been received (0 clears it).
+void setInterruptSignal(int signal);
+
 class Interrupted : public std::runtime_error {
  public:
   Interrupted(int signal, long long step);
