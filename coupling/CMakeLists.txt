@@ -27,7 +27,8 @@ target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_contin
 
 add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp cli/cmd_surface.cpp)
 # The validation suite against the paper (coupling/validate.cpp) and `rheoband validate`.
-target_sources(rheoband_coupling PRIVATE validate.cpp paper_campaign.cpp paper_checks.cpp)
+target_sources(rheoband_coupling PRIVATE validate.cpp paper_campaign.cpp paper_checks.cpp
+  final_frame.cpp)
 target_sources(rheoband PRIVATE cli/cmd_validate.cpp)
 target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::OpenMP_CXX rheoband_warnings)
 

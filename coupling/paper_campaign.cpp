@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "coupling/final_frame.hpp"
 #include "coupling/flowcurve.hpp"
 #include "coupling/output_folder.hpp"
 #include "coupling/paper_checks.hpp"
@@ -232,11 +233,20 @@ std::optional<PaperRunResult> readFinishedRun(const std::string& dir, const Pape
   const fs::path runDir = fs::path(dir) / "runs" / spec.key();
   if (!fs::exists(runDir / "summary.json")) return std::nullopt;
   if (readText((runDir / "scene.toml").string()) != spec.sceneText()) return std::nullopt;
+  PaperRunResult r;
   try {
-    return runResultFromJson(spec, readJsonFile((runDir / "summary.json").string()));
+    r = runResultFromJson(spec, readJsonFile((runDir / "summary.json").string()));
   } catch (const std::exception&) {
     return std::nullopt;  // an incomplete or foreign file: the run is not finished
   }
+  try {
+    const ContactNumbers c = contactNumbers(readFinalFrame((runDir / "shear.h5").string()), spec.u);
+    r.zFinalFrame = c.z;
+    r.zNoRattlers = c.zNoRattlers;
+  } catch (const std::exception&) {
+    // no final frame: the rattler-free z stays NaN and the checks use the time-averaged z
+  }
+  return r;
 }
 
 Json paperSummary(const std::string& dir, const std::vector<PaperRunSpec>& plan) {
@@ -277,6 +287,8 @@ Json paperSummary(const std::string& dir, const std::vector<PaperRunSpec>& plan)
                         {"stress_xy", ms(r.stress)}, {"pressure", ms(r.pressure)},
                         {"energy_per_particle", ms(r.energy)}, {"z", ms(r.z)},
                         {"z_rep", ms(r.zRep)}, {"z_att", ms(r.zAtt)}, {"mu", ms(r.mu)},
+                        {"z_final_frame", std::isfinite(r.zFinalFrame) ? Json(r.zFinalFrame) : Json(nullptr)},
+                        {"z_no_rattlers", std::isfinite(r.zNoRattlers) ? Json(r.zNoRattlers) : Json(nullptr)},
                         {"stationary", r.stationary}, {"wall_seconds", r.wallSeconds}});
   }
   summary["runs"] = runs;

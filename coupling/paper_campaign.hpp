@@ -5,6 +5,7 @@
 // DIR/runs/KEY. The plan is a typed list of runs ordered so that the checks needing the fewest
 // particle-steps are complete first; the checks (paper_checks.hpp) read the finished runs.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ struct PaperRunResult {
   bool stationary = true;
   double wallSeconds = 0.0;
   long long steps = 0;
+  // From the final configuration in shear.h5 (final_frame.hpp); NaN when the file has none.
+  double zFinalFrame = std::numeric_limits<double>::quiet_NaN();
+  double zNoRattlers = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CampaignData {
@@ -75,7 +79,8 @@ struct CampaignEstimate {
 CampaignEstimate estimateCampaign(const std::vector<PaperRunSpec>& runs, double nsPerParticleStep);
 
 // Reads DIR/runs/KEY/summary.json of a run; a result when the run is finished and its stored
-// scene (DIR/runs/KEY/scene.toml) is the run's scene, otherwise nothing.
+// scene (DIR/runs/KEY/scene.toml) is the run's scene, otherwise nothing. The contact numbers of
+// the final frame come from DIR/runs/KEY/shear.h5.
 std::optional<PaperRunResult> readFinishedRun(const std::string& dir, const PaperRunSpec& spec);
 PaperRunResult runResultFromJson(const PaperRunSpec& spec, const Json& summary);
 

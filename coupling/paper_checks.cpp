@@ -367,26 +367,36 @@ PaperCheck checkPaperJamming(const CampaignData& data) {
   c.claim = "u = 0: phi_J from z -> 4; delta z = zeta0 (phi - phi_J)^(1/2); sigma_y ~ dphi^alpha, "
             "E_y ~ dphi^beta above phi_J";
   c.paper = Json{{"phi_J", kPaperPhiJ}, {"zeta0", kPaperZeta0}, {"alpha", kPaperAlpha}, {"beta", kPaperBeta}};
-  c.criterion = "gdot = 1e-5 stands for gdot -> 0 (z counts all contacts, rattlers included): phi_J "
+  c.criterion = "gdot = 1e-5 stands for gdot -> 0; z without rattlers (final frame; the time-averaged "
+                "z of all contacts when a run lacks the frame): phi_J "
                 "from a fit of (z - 4)^2 = zeta0^2 (phi - phi_J) over z > 4 within 0.005 of 0.843, "
                 "zeta0 within 10 %, alpha within 0.15 and beta within 0.3 (log-log fits against "
                 "phi - phi_J over phi > phi_J)";
   std::vector<double> phiAbove, zSq, sigma, energy;
   Json rows = Json::array();
   double drift = 0.0;
+  // z without rattlers (final frame) where every low-rate run has it, else the time-averaged z
+  bool rattlerFree = true;
+  for (const double phi : phisOf(data, c.name, 0.0)) {
+    const auto runs = curveRuns(data, c.name, phi, 0.0);
+    if (!runs.empty() && runs.front()->spec.rate < 1.5e-5)
+      rattlerFree = rattlerFree && std::isfinite(runs.front()->zNoRattlers);
+  }
   for (const double phi : phisOf(data, c.name, 0.0)) {
     const auto runs = curveRuns(data, c.name, phi, 0.0);
     if (runs.empty() || runs.front()->spec.rate > 1.5e-5) continue;
     const PaperRunResult& low = *runs.front();
-    Json row{{"phi", phi}, {"z", ms(low.z)}, {"sigma_y", ms(low.stress)}, {"E_y", ms(low.energy)}};
+    const double z = rattlerFree ? low.zNoRattlers : low.z.mean;
+    Json row{{"phi", phi}, {"z", ms(low.z)}, {"z_no_rattlers", number(low.zNoRattlers)},
+             {"sigma_y", ms(low.stress)}, {"E_y", ms(low.energy)}};
     if (runs.size() > 1) {
       row["sigma_1e-4"] = ms(runs[1]->stress);
-      if (low.z.mean > 4.0) drift = std::max(drift, std::abs(runs[1]->stress.mean / low.stress.mean - 1.0));
+      if (z > 4.0) drift = std::max(drift, std::abs(runs[1]->stress.mean / low.stress.mean - 1.0));
     }
     rows.push_back(row);
-    if (low.z.mean > 4.0) {
+    if (z > 4.0) {
       phiAbove.push_back(phi);
-      zSq.push_back((low.z.mean - 4.0) * (low.z.mean - 4.0));
+      zSq.push_back((z - 4.0) * (z - 4.0));
       sigma.push_back(low.stress.mean);
       energy.push_back(low.energy.mean);
     }
@@ -412,6 +422,7 @@ PaperCheck checkPaperJamming(const CampaignData& data) {
     exponents(kPaperPhiJ, alphaPaperPhiJ, betaPaperPhiJ);
   }
   c.measured = Json{{"points", rows},
+                    {"z_used", rattlerFree ? "rattlers removed (final frame)" : "all contacts (time average)"},
                     {"phi_J", number(phiJ)},
                     {"zeta0", number(zeta0)},
                     {"alpha", number(alpha)},

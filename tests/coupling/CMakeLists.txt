@@ -15,3 +15,4 @@ endif()
 # The paper-parameter checks on synthetic campaigns with known verdicts.
 add_rheoband_test(test_paper_checks SOURCES test_paper_checks.cpp LIBS rheoband_coupling)
 add_rheoband_test(test_paper_campaign SOURCES test_paper_campaign.cpp LIBS rheoband_coupling)
+add_rheoband_test(test_final_frame SOURCES test_final_frame.cpp LIBS rheoband_coupling)

@@ -1,6 +1,7 @@
 // The campaign runner (coupling/paper_campaign.hpp) on a small plan: finished runs are skipped,
 // a changed run starts afresh, an interrupted run resumes to the bits of an uninterrupted one.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <chrono>
@@ -40,7 +41,9 @@ rc::CampaignOptions optionsFor(const std::string& dir, std::vector<rc::PaperRunS
 }
 
 std::string fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rheoband_paper_campaign_" + name);
+  // per process: test runs of other checkouts on the same machine use the same names
+  const fs::path dir =
+      fs::temp_directory_path() / ("rheoband_paper_campaign_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir.string();
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -99,6 +100,27 @@ TEST(PaperChecks, JammingFitRecoversTheExponentsOfTheSyntheticScan) {
   EXPECT_NEAR(c.measured["alpha"].get<double>(), rc::kPaperAlpha, 1e-6);
   EXPECT_NEAR(c.measured["beta"].get<double>(), rc::kPaperBeta, 1e-6);
   EXPECT_NEAR(c.measured["sigma_change_1e-5_to_1e-4_max"].get<double>(), 0.01, 1e-9);
+}
+
+TEST(PaperChecks, JammingFitsTheRattlerFreeZWhenEveryRunHasIt) {
+  // rattlers lower the counted z by 0.5; the rattler-free z is the generating one
+  const auto d = campaign([](rc::PaperRunResult& r) {
+    if (r.spec.u == 0.0) {
+      r.zNoRattlers = r.z.mean;
+      r.z = exact(r.z.mean - 0.5);
+    }
+  });
+  const rc::PaperCheck c = rc::checkPaperJamming(d);
+  EXPECT_EQ(c.measured["z_used"].get<std::string>(), "rattlers removed (final frame)");
+  EXPECT_NEAR(c.measured["phi_J"].get<double>(), kPhiJ, 1e-9);
+  EXPECT_EQ(c.verdict, rc::Verdict::Pass);
+  // one run without its frame: every point falls back to the counted z, and the fit moves
+  auto partial = d;
+  for (auto& r : partial.finished)
+    if (r.spec.u == 0.0 && r.spec.phi > 0.89 && r.spec.rate < 2e-5) r.zNoRattlers = std::numeric_limits<double>::quiet_NaN();
+  const rc::PaperCheck f = rc::checkPaperJamming(partial);
+  EXPECT_EQ(f.measured["z_used"].get<std::string>(), "all contacts (time average)");
+  EXPECT_EQ(f.verdict, rc::Verdict::Fail);
 }
 
 TEST(PaperChecks, JammingFailsWhenTheYieldStressIsLinearInDeltaPhi) {

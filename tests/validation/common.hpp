@@ -1,5 +1,7 @@
 #pragma once
 // What both validation tests share: a scratch directory and an independent log-log slope.
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -9,8 +11,10 @@
 
 namespace rheoband::validation_test {
 
+// Per process: test runs of other checkouts on the same machine use the same names.
 inline std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("rheoband_validation_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("rheoband_validation_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir.string();
 }
