@@ -44,6 +44,8 @@ constexpr double kBagnoldRates[] = {1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
 // yield limit.
 constexpr double kJammingPhis[] = {0.80, 0.82, 0.83, 0.835, 0.84, 0.845, 0.85, 0.86, 0.88, 0.90};
 constexpr double kJammingRates[] = {1e-5, 1e-4};
+constexpr double kSecondSeedPhis[] = {0.70, 0.75};
+constexpr double kSecondSeedRates[] = {3e-5, 1e-4, 3e-4, 1e-3};
 
 // The paper's windows: 2 + 6 at large phi, 5-10 + 10-15 at small phi (the lower ends here).
 void setWindow(PaperRunSpec& s) {
@@ -124,9 +126,9 @@ std::vector<PaperRunSpec> paperCampaign(double dt) {
   if (!(dt > 0)) throw std::invalid_argument(fmt::format("paper campaign: dt = {} must be positive", dt));
   // Every state point once, with the checks that read it.
   std::vector<PaperRunSpec> all;
-  auto add = [&](double phi, double u, double rate, const std::string& check) {
+  auto add = [&](double phi, double u, double rate, const std::string& check, std::uint64_t seed = 1) {
     for (auto& s : all) {
-      if (sameValue(s.phi, phi) && sameValue(s.u, u) && sameValue(s.rate, rate)) {
+      if (sameValue(s.phi, phi) && sameValue(s.u, u) && sameValue(s.rate, rate) && s.seed == seed) {
         if (std::find(s.checks.begin(), s.checks.end(), check) == s.checks.end()) s.checks.push_back(check);
         return;
       }
@@ -135,6 +137,7 @@ std::vector<PaperRunSpec> paperCampaign(double dt) {
     s.phi = phi;
     s.u = u;
     s.rate = rate;
+    s.seed = seed;
     s.dt = dt;
     setWindow(s);
     s.checks = {check};
@@ -161,6 +164,14 @@ std::vector<PaperRunSpec> paperCampaign(double dt) {
   }
   for (const double phi : kJammingPhis)
     for (const double r : kJammingRates) add(phi, 0.0, r, "jamming");
+  // A second seed where the minimum is expected: the seed-to-seed scatter of small systems at
+  // low rates exceeds their block errors, and a dip must stand clear of it.
+  for (const double phi : kSecondSeedPhis) {
+    for (const double r : kSecondSeedRates) {
+      add(phi, kPaperU, r, "non_monotonic", 2);
+      add(phi, kPaperU, r, "mu_peak", 2);
+    }
+  }
   for (const double phi : kLowRatePhis) {
     for (const double r : kLowRates) add(phi, kPaperU, r, "low_rate_plateau");
     add(phi, kPaperU, kFlowRates[0], "low_rate_plateau");

@@ -61,9 +61,21 @@ std::vector<const PaperRunResult*> curveRuns(const CampaignData& data, const std
   return out;
 }
 
+// One sample per rate; the seeds of a rate combined by combineSeedValues (their mean, with the
+// larger of the seed-to-seed and the block errors).
 std::vector<CurveSample> samples(const std::vector<const PaperRunResult*>& runs, const Getter& get) {
   std::vector<CurveSample> out;
-  for (const auto* r : runs) out.push_back({r->spec.rate, get(*r)});
+  for (std::size_t i = 0; i < runs.size();) {
+    std::vector<particle::MeanSem> seeds;
+    std::size_t j = i;
+    for (; j < runs.size() && runs[j]->spec.rate == runs[i]->spec.rate; ++j) {
+      const MeasuredValue v = get(*runs[j]);
+      seeds.push_back({v.mean, v.sem});
+    }
+    const particle::MeanSem m = seeds.size() == 1 ? seeds.front() : combineSeedValues(seeds);
+    out.push_back({runs[i]->spec.rate, {m.mean, m.sem}});
+    i = j;
+  }
   return out;
 }
 
@@ -303,18 +315,20 @@ PaperCheck checkMuPeak(const CampaignData& data) {
   for (const double phi : phisOf(data, c.name, kPaperU)) {
     const auto runs = curveRuns(data, c.name, phi, kPaperU);
     const auto stress = samples(runs, kStress);
+    const auto pressure = samples(runs, kPressure);
+    const auto mu = samples(runs, kMu);
     if (stress.size() < 3) continue;
     const CurveMinimum m = curveMinimum(stress);
-    std::size_t peak = runs.size();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (!(runs[i]->pressure.mean > 3.0 * runs[i]->pressure.sem)) continue;
-      if (peak == runs.size() || runs[i]->mu.mean > runs[peak]->mu.mean) peak = i;
+    std::size_t peak = mu.size();
+    for (std::size_t i = 0; i < mu.size(); ++i) {
+      if (!(pressure[i].value.mean > 3.0 * pressure[i].value.sem)) continue;
+      if (peak == mu.size() || mu[i].value.mean > mu[peak].value.mean) peak = i;
     }
-    Json row{{"phi", phi}, {"rate_mu_peak", peak < runs.size() ? Json(runs[peak]->spec.rate) : Json(nullptr)},
-             {"mu_peak", peak < runs.size() ? ms(runs[peak]->mu) : Json(nullptr)}};
+    Json row{{"phi", phi}, {"rate_mu_peak", peak < mu.size() ? Json(mu[peak].rate) : Json(nullptr)},
+             {"mu_peak", peak < mu.size() ? ms(mu[peak].value) : Json(nullptr)}};
     if (m.depthSigmas > 3.0) {
       ++withMinimum;
-      const double ratio = peak < runs.size() ? runs[peak]->spec.rate / stress[m.index].rate : kNaN;
+      const double ratio = peak < mu.size() ? mu[peak].rate / stress[m.index].rate : kNaN;
       ok = ok && std::isfinite(ratio) && ratio <= kGridStep && ratio >= 1.0 / kGridStep;
       row["rate_star"] = stress[m.index].rate;
     }
@@ -337,15 +351,15 @@ PaperCheck checkPaperTauACollapse(const CampaignData& data) {
   Json rows = Json::array();
   double worst = 0.0;
   int common = 0;
-  for (const auto* a : lo) {
-    for (const auto* b : hi) {
-      const double ga = a->spec.rate / kPaperU, gb = b->spec.rate / kCollapseU;
+  for (const auto& a : samples(lo, kStress)) {
+    for (const auto& b : samples(hi, kStress)) {
+      const double ga = a.rate / kPaperU, gb = b.rate / kCollapseU;
       if (std::abs(ga / gb - 1.0) > 1e-6 || ga > 5.0) continue;
-      const double sa = a->stress.mean / kPaperU, sb = b->stress.mean / kCollapseU;
+      const double sa = a.value.mean / kPaperU, sb = b.value.mean / kCollapseU;
       worst = std::max(worst, std::abs(std::log(sa / sb)));
       ++common;
-      rows.push_back(Json{{"rate_over_u", ga}, {"sigma_hat_u2e-4", meanSem(sa, a->stress.sem / kPaperU)},
-                          {"sigma_hat_u7e-4", meanSem(sb, b->stress.sem / kCollapseU)}});
+      rows.push_back(Json{{"rate_over_u", ga}, {"sigma_hat_u2e-4", meanSem(sa, a.value.sem / kPaperU)},
+                          {"sigma_hat_u7e-4", meanSem(sb, b.value.sem / kCollapseU)}});
     }
   }
   const double crossLo = zCrossing(samples(lo, kZ)) / kPaperU;

@@ -229,6 +229,28 @@ TEST(PaperChecks, ADriftingRunIsNamedByEveryCheckThatReadsIt) {
   }
 }
 
+TEST(PaperChecks, SeedsOfOneRateAreCombinedBeforeTheMinimumIsJudged) {
+  // seed 2 at phi 0.70 lies 30 % above seed 1 at every rate it has: each combined point is the
+  // mean (1.15 x seed 1) with the seed-to-seed error (0.15 x seed 1), and the dip at gdot/u = 1.5
+  // is no longer 3 combined sem below the lower-rate branch
+  const auto d = campaign([](rc::PaperRunResult& r) {
+    if (r.spec.seed == 2 && std::abs(r.spec.phi - 0.70) < 1e-9) r.stress = exact(1.3 * r.stress.mean);
+  });
+  const rc::PaperCheck c = rc::checkPaperNonMonotonic(d);
+  EXPECT_EQ(c.verdict, rc::Verdict::Fail);
+  const rc::PaperRunResult* seed1 = d.find(0.70, 2e-4, 3e-4, 1);
+  ASSERT_NE(seed1, nullptr);
+  bool seen = false;
+  for (const auto& row : c.measured["per_phi"]) {
+    if (std::abs(row["phi"].get<double>() - 0.70) > 1e-9) continue;
+    seen = true;
+    EXPECT_TRUE(row["rate_star"].is_null());
+    EXPECT_NEAR(row["sigma_min"]["mean"].get<double>(), 1.15 * seed1->stress.mean, 1e-9 * seed1->stress.mean);
+    EXPECT_NEAR(row["sigma_min"]["sem"].get<double>(), 0.15 * seed1->stress.mean, 1e-6 * seed1->stress.mean);
+  }
+  EXPECT_TRUE(seen);
+}
+
 TEST(PaperChecks, CurveMinimumDepthIsTheSmallerSideMargin) {
   // lowest value at index 2; left margin (5 - 1)/hypot(1, 1), right (3 - 1)/hypot(1, 1)
   const std::vector<rc::CurveSample> curve = {{1, {4, 1}}, {2, {5, 1}}, {3, {1, 1}}, {4, {3, 1}}};
@@ -255,8 +277,10 @@ TEST(PaperCampaign, EveryStatePointOnceWithThePapersWindows) {
       EXPECT_EQ(s.measureStrain, 10.0);
     }
   }
-  // 8 phi x 9 rates at u = 2e-4, 4 low rates, 8 rates at 7e-4, 5 Bagnold, 10 x 2 jamming
-  EXPECT_EQ(plan.size(), 72u + 4u + 8u + 5u + 20u);
+  // 8 phi x 9 rates at u = 2e-4, 4 low rates, 8 rates at 7e-4, 5 Bagnold, 10 x 2 jamming,
+  // a second seed at 2 phi x 4 rates
+  EXPECT_EQ(plan.size(), 72u + 4u + 8u + 5u + 20u + 8u);
+  EXPECT_EQ(std::count_if(plan.begin(), plan.end(), [](const auto& s) { return s.seed == 2; }), 8);
 }
 
 TEST(PaperCampaign, StepsAreStrainOverRateTimesDtPlusTheRelaxation) {
