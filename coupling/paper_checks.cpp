@@ -61,9 +61,21 @@ std::vector<const PaperRunResult*> curveRuns(const CampaignData& data, const std
   return out;
 }
 
+// One sample per rate; the seeds of a rate combined by combineSeedValues (their mean, with the
+// larger of the seed-to-seed and the block errors).
 std::vector<CurveSample> samples(const std::vector<const PaperRunResult*>& runs, const Getter& get) {
   std::vector<CurveSample> out;
-  for (const auto* r : runs) out.push_back({r->spec.rate, get(*r)});
+  for (std::size_t i = 0; i < runs.size();) {
+    std::vector<particle::MeanSem> seeds;
+    std::size_t j = i;
+    for (; j < runs.size() && runs[j]->spec.rate == runs[i]->spec.rate; ++j) {
+      const MeasuredValue v = get(*runs[j]);
+      seeds.push_back({v.mean, v.sem});
+    }
+    const particle::MeanSem m = seeds.size() == 1 ? seeds.front() : combineSeedValues(seeds);
+    out.push_back({runs[i]->spec.rate, {m.mean, m.sem}});
+    i = j;
+  }
   return out;
 }
 
@@ -303,18 +315,20 @@ PaperCheck checkMuPeak(const CampaignData& data) {
   for (const double phi : phisOf(data, c.name, kPaperU)) {
     const auto runs = curveRuns(data, c.name, phi, kPaperU);
     const auto stress = samples(runs, kStress);
+    const auto pressure = samples(runs, kPressure);
+    const auto mu = samples(runs, kMu);
     if (stress.size() < 3) continue;
     const CurveMinimum m = curveMinimum(stress);
-    std::size_t peak = runs.size();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (!(runs[i]->pressure.mean > 3.0 * runs[i]->pressure.sem)) continue;
-      if (peak == runs.size() || runs[i]->mu.mean > runs[peak]->mu.mean) peak = i;
+    std::size_t peak = mu.size();
+    for (std::size_t i = 0; i < mu.size(); ++i) {
+      if (!(pressure[i].value.mean > 3.0 * pressure[i].value.sem)) continue;
+      if (peak == mu.size() || mu[i].value.mean > mu[peak].value.mean) peak = i;
     }
-    Json row{{"phi", phi}, {"rate_mu_peak", peak < runs.size() ? Json(runs[peak]->spec.rate) : Json(nullptr)},
-             {"mu_peak", peak < runs.size() ? ms(runs[peak]->mu) : Json(nullptr)}};
+    Json row{{"phi", phi}, {"rate_mu_peak", peak < mu.size() ? Json(mu[peak].rate) : Json(nullptr)},
+             {"mu_peak", peak < mu.size() ? ms(mu[peak].value) : Json(nullptr)}};
     if (m.depthSigmas > 3.0) {
       ++withMinimum;
-      const double ratio = peak < runs.size() ? runs[peak]->spec.rate / stress[m.index].rate : kNaN;
+      const double ratio = peak < mu.size() ? mu[peak].rate / stress[m.index].rate : kNaN;
       ok = ok && std::isfinite(ratio) && ratio <= kGridStep && ratio >= 1.0 / kGridStep;
       row["rate_star"] = stress[m.index].rate;
     }
@@ -337,15 +351,15 @@ PaperCheck checkPaperTauACollapse(const CampaignData& data) {
   Json rows = Json::array();
   double worst = 0.0;
   int common = 0;
-  for (const auto* a : lo) {
-    for (const auto* b : hi) {
-      const double ga = a->spec.rate / kPaperU, gb = b->spec.rate / kCollapseU;
+  for (const auto& a : samples(lo, kStress)) {
+    for (const auto& b : samples(hi, kStress)) {
+      const double ga = a.rate / kPaperU, gb = b.rate / kCollapseU;
       if (std::abs(ga / gb - 1.0) > 1e-6 || ga > 5.0) continue;
-      const double sa = a->stress.mean / kPaperU, sb = b->stress.mean / kCollapseU;
+      const double sa = a.value.mean / kPaperU, sb = b.value.mean / kCollapseU;
       worst = std::max(worst, std::abs(std::log(sa / sb)));
       ++common;
-      rows.push_back(Json{{"rate_over_u", ga}, {"sigma_hat_u2e-4", meanSem(sa, a->stress.sem / kPaperU)},
-                          {"sigma_hat_u7e-4", meanSem(sb, b->stress.sem / kCollapseU)}});
+      rows.push_back(Json{{"rate_over_u", ga}, {"sigma_hat_u2e-4", meanSem(sa, a.value.sem / kPaperU)},
+                          {"sigma_hat_u7e-4", meanSem(sb, b.value.sem / kCollapseU)}});
     }
   }
   const double crossLo = zCrossing(samples(lo, kZ)) / kPaperU;
@@ -367,26 +381,36 @@ PaperCheck checkPaperJamming(const CampaignData& data) {
   c.claim = "u = 0: phi_J from z -> 4; delta z = zeta0 (phi - phi_J)^(1/2); sigma_y ~ dphi^alpha, "
             "E_y ~ dphi^beta above phi_J";
   c.paper = Json{{"phi_J", kPaperPhiJ}, {"zeta0", kPaperZeta0}, {"alpha", kPaperAlpha}, {"beta", kPaperBeta}};
-  c.criterion = "gdot = 1e-5 stands for gdot -> 0 (z counts all contacts, rattlers included): phi_J "
+  c.criterion = "gdot = 1e-5 stands for gdot -> 0; z without rattlers (final frame; the time-averaged "
+                "z of all contacts when a run lacks the frame): phi_J "
                 "from a fit of (z - 4)^2 = zeta0^2 (phi - phi_J) over z > 4 within 0.005 of 0.843, "
                 "zeta0 within 10 %, alpha within 0.15 and beta within 0.3 (log-log fits against "
                 "phi - phi_J over phi > phi_J)";
   std::vector<double> phiAbove, zSq, sigma, energy;
   Json rows = Json::array();
   double drift = 0.0;
+  // z without rattlers (final frame) where every low-rate run has it, else the time-averaged z
+  bool rattlerFree = true;
+  for (const double phi : phisOf(data, c.name, 0.0)) {
+    const auto runs = curveRuns(data, c.name, phi, 0.0);
+    if (!runs.empty() && runs.front()->spec.rate < 1.5e-5)
+      rattlerFree = rattlerFree && std::isfinite(runs.front()->zNoRattlers);
+  }
   for (const double phi : phisOf(data, c.name, 0.0)) {
     const auto runs = curveRuns(data, c.name, phi, 0.0);
     if (runs.empty() || runs.front()->spec.rate > 1.5e-5) continue;
     const PaperRunResult& low = *runs.front();
-    Json row{{"phi", phi}, {"z", ms(low.z)}, {"sigma_y", ms(low.stress)}, {"E_y", ms(low.energy)}};
+    const double z = rattlerFree ? low.zNoRattlers : low.z.mean;
+    Json row{{"phi", phi}, {"z", ms(low.z)}, {"z_no_rattlers", number(low.zNoRattlers)},
+             {"sigma_y", ms(low.stress)}, {"E_y", ms(low.energy)}};
     if (runs.size() > 1) {
       row["sigma_1e-4"] = ms(runs[1]->stress);
-      if (low.z.mean > 4.0) drift = std::max(drift, std::abs(runs[1]->stress.mean / low.stress.mean - 1.0));
+      if (z > 4.0) drift = std::max(drift, std::abs(runs[1]->stress.mean / low.stress.mean - 1.0));
     }
     rows.push_back(row);
-    if (low.z.mean > 4.0) {
+    if (z > 4.0) {
       phiAbove.push_back(phi);
-      zSq.push_back((low.z.mean - 4.0) * (low.z.mean - 4.0));
+      zSq.push_back((z - 4.0) * (z - 4.0));
       sigma.push_back(low.stress.mean);
       energy.push_back(low.energy.mean);
     }
@@ -412,6 +436,7 @@ PaperCheck checkPaperJamming(const CampaignData& data) {
     exponents(kPaperPhiJ, alphaPaperPhiJ, betaPaperPhiJ);
   }
   c.measured = Json{{"points", rows},
+                    {"z_used", rattlerFree ? "rattlers removed (final frame)" : "all contacts (time average)"},
                     {"phi_J", number(phiJ)},
                     {"zeta0", number(zeta0)},
                     {"alpha", number(alpha)},
