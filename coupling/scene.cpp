@@ -9,11 +9,18 @@
 
 #include <fmt/format.h>
 
+#include "particle/text_excerpt.hpp"
+
 namespace rheoband::coupling {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
+using particle::excerpt;
+
+// Input quoted in a message is an excerpt already; this keeps any other byte of it printable.
+[[noreturn]] void fail(const std::string& message) {
+  throw std::invalid_argument(particle::printableText(message));
+}
 
 std::string formatNumber(double v) { return fmt::format("{:g}", v); }
 
@@ -28,7 +35,7 @@ std::string nodeText(const toml::node& node) {
   } else {
     node.visit([&out](auto&& n) { out << n; });
   }
-  return out.str();
+  return excerpt(out.str());
 }
 
 void flattenKeys(const toml::table& table, const std::string& prefix,
@@ -95,7 +102,7 @@ Scene Scene::fromString(std::string_view text, std::string origin) {
     scene.table_ = toml::parse(text, scene.origin_);
   } catch (const toml::parse_error& e) {
     fail(fmt::format("scene '{}' is not valid TOML: {} (line {})", scene.origin_,
-                     std::string(e.description()), e.source().begin.line));
+                     excerpt(e.description(), 200), e.source().begin.line));
   }
   return scene;
 }
@@ -103,7 +110,7 @@ Scene Scene::fromString(std::string_view text, std::string origin) {
 void Scene::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    fail(fmt::format("--set '{}' must have the form key=value (e.g. system.phi=0.7)", assignment));
+    fail(fmt::format("--set '{}' must have the form key=value (e.g. system.phi=0.7)", excerpt(assignment)));
   }
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
@@ -119,14 +126,15 @@ void Scene::set(const std::string& assignment) {
   while (true) {
     const auto dot = rest.find('.');
     const std::string part(rest.substr(0, dot));
-    if (part.empty()) fail(fmt::format("--set key '{}' has an empty component", key));
+    if (part.empty()) fail(fmt::format("--set key '{}' has an empty component", excerpt(key)));
     if (dot == std::string_view::npos) {
       const toml::node& v = *parsed.get("v");
       auto* existing = target->get(part);
       if (v.is_table() && existing != nullptr) {
         // an inline table merges key by key: --set 'system={n=100}' keeps phi, u, ...
         if (!existing->is_table()) {
-          fail(fmt::format("--set '{}': {} is not a table, so a table cannot be merged into it", assignment, key));
+          fail(fmt::format("--set '{}': {} is not a table, so a table cannot be merged into it",
+                           excerpt(assignment), excerpt(key)));
         }
         mergeTable(*existing->as_table(), *v.as_table());
       } else {
@@ -139,7 +147,7 @@ void Scene::set(const std::string& assignment) {
       target->insert(part, toml::table{});
       next = target->get(part);
     }
-    if (!next->is_table()) fail(fmt::format("--set key '{}': '{}' is not a table", key, part));
+    if (!next->is_table()) fail(fmt::format("--set key '{}': '{}' is not a table", excerpt(key), excerpt(part)));
     target = next->as_table();
     rest = rest.substr(dot + 1);
   }
@@ -216,7 +224,7 @@ std::string Scene::string(std::string_view key, std::string fallback,
                      allowed.empty() ? "" : " (one of " + list + ")"));
   }
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
-    fail(fmt::format("scene key {} = \"{}\" is not one of {}", key, s->get(), list));
+    fail(fmt::format("scene key {} = \"{}\" is not one of {}", key, excerpt(s->get()), list));
   }
   return s->get();
 }
@@ -265,7 +273,7 @@ void Scene::rejectUnknownKeys() const {
     for (const auto& k : known) {
       if (k.rfind(section + ".", 0) == 0) sameSection += (sameSection.empty() ? "" : ", ") + k;
     }
-    fail(fmt::format("scene key {} is unknown{}", key,
+    fail(fmt::format("scene key {} is unknown{}", excerpt(key),
                      sameSection.empty() ? " (no section of that name)"
                                          : " (allowed in " + section + ": " + sameSection + ")"));
   }

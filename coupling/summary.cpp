@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "particle/durable_file.hpp"
+#include "particle/text_excerpt.hpp"
 
 namespace rheoband::coupling {
 
@@ -65,7 +66,8 @@ Json readJsonFile(const std::string& path) {
   try {
     return Json::parse(in);
   } catch (const Json::parse_error& e) {
-    throw std::invalid_argument(fmt::format("file '{}' is not valid JSON: {}", path, e.what()));
+    throw std::invalid_argument(
+        fmt::format("file '{}' is not valid JSON: {}", path, particle::excerpt(e.what(), 200)));
   }
 }
 

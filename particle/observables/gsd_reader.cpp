@@ -10,10 +10,14 @@
 #include <fmt/format.h>
 
 #include "particle/observables/snapshot_export.hpp"
+#include "particle/text_excerpt.hpp"
 
 namespace rheoband::particle {
 
 namespace {
+
+// Positions and diameters may lie this many box lengths from the cell: farther is damage.
+constexpr double kSaneBoxLengths = 1e6;
 
 struct Entry {
   std::uint64_t frame, n;
@@ -39,7 +43,9 @@ class GsdFile {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::invalid_argument(fmt::format("GSD file '{}' is missing or unreadable", path));
     in.seekg(0, std::ios::end);
-    bytes_.resize(static_cast<std::size_t>(in.tellg()));
+    const auto length = static_cast<std::streamoff>(in.tellg());
+    if (length < 0) bad("cannot be read");
+    bytes_.resize(static_cast<std::size_t>(length));
     in.seekg(0);
     in.read(bytes_.data(), static_cast<std::streamsize>(bytes_.size()));
     if (bytes_.size() < 256) bad("shorter than its 256-byte header");
@@ -54,8 +60,10 @@ class GsdFile {
     if (magic != 0x65DF65DF65DF65DFULL) bad("has no GSD magic number");
     if ((version >> 16) < 1 || (version >> 16) > 2) bad(fmt::format("has file layer version {}.{}; allowed 1.x, 2.x", version >> 16, version & 0xffff));
     // Names: NUL-separated (padded to 64 bytes in 1.x, packed in 2.x); empty strings are padding.
+    // every offset and count is checked against the file before it is multiplied or added
+    const std::uint64_t size = bytes_.size();
+    if (namesLocation > size || nameEntries > (size - namesLocation) / 64) bad("has a name list past its end");
     const std::size_t nameBytes = static_cast<std::size_t>(nameEntries) * 64;
-    if (namesLocation + nameBytes > bytes_.size()) bad("has a name list past its end");
     std::string current;
     for (std::size_t i = 0; i < nameBytes; ++i) {
       const char c = bytes_[namesLocation + i];
@@ -66,7 +74,7 @@ class GsdFile {
         current.clear();
       }
     }
-    if (indexLocation + 32 * indexEntries > bytes_.size()) bad("has an index past its end");
+    if (indexLocation > size || indexEntries > (size - indexLocation) / 32) bad("has an index past its end");
     for (std::uint64_t i = 0; i < indexEntries; ++i) {
       Entry e{};
       const std::size_t at = indexLocation + 32 * i;
@@ -78,6 +86,14 @@ class GsdFile {
       get(at + 30, e.type);
       if (e.location == 0) break;
       if (e.id >= names_.size() || typeSize(e.type) == 0) bad("has a corrupt index entry");
+      // a frame holds at least one chunk, so frame numbers stay below the index's length
+      if (e.frame >= indexEntries) {
+        bad(fmt::format("has an index entry of frame {} beyond its {} entries", e.frame, indexEntries));
+      }
+      if (e.location < 0 || static_cast<std::uint64_t>(e.location) > size ||
+          (e.m != 0 && e.n > (size - static_cast<std::uint64_t>(e.location)) / typeSize(e.type) / e.m)) {
+        bad("has a chunk past its end");
+      }
       chunks_[{e.frame, names_[e.id]}] = e;
       frames_ = std::max<std::uint64_t>(frames_, e.frame + 1);
     }
@@ -90,8 +106,8 @@ class GsdFile {
     if (it == chunks_.end()) it = chunks_.find({0, name});
     if (it == chunks_.end()) return {};
     const Entry& e = it->second;
+    // the constructor checked location + n m size against the file
     const std::size_t size = typeSize(e.type), count = static_cast<std::size_t>(e.n) * e.m;
-    if (static_cast<std::size_t>(e.location) + count * size > bytes_.size()) bad("has a chunk past its end");
     std::vector<double> out(count);
     const char* p = bytes_.data() + e.location;
     for (std::size_t i = 0; i < count; ++i, p += size) {
@@ -112,7 +128,7 @@ class GsdFile {
     return out;
   }
   [[noreturn]] void bad(const std::string& what) const {
-    throw std::invalid_argument(fmt::format("GSD file '{}' {}", path_, what));
+    throw std::invalid_argument(printableText(fmt::format("GSD file '{}' {}", path_, what)));
   }
 
  private:
@@ -142,6 +158,8 @@ std::vector<LammpsFrame> readGsd(const std::string& path, const LammpsReadOption
     if (!(length > 0.0) || std::abs(box[1] - length) > 1e-6 * length)
       file.bad(fmt::format("frame {} has Lx = {} and Ly = {}; the Lees-Edwards cell must be square", f, box[0], box[1]));
     const auto nChunk = file.read(f, "particles/N", m);
+    if (!nChunk.empty() && !(nChunk[0] >= 0.0 && nChunk[0] <= 2147483647.0))
+      file.bad(fmt::format("frame {} has particles/N = {}; allowed [0, 2147483647]", f, nChunk[0]));
     const auto n = nChunk.empty() ? std::size_t{0} : static_cast<std::size_t>(nChunk[0]);
     const auto pos = file.read(f, "particles/position", m);
     if (pos.size() != 3 * n || m != 3) file.bad(fmt::format("frame {} has no particles/position for N = {}", f, n));
@@ -150,13 +168,23 @@ std::vector<LammpsFrame> readGsd(const std::string& path, const LammpsReadOption
     const auto velocity = file.read(f, "particles/velocity", m);
     const auto step = file.read(f, "configuration/step", m);
     LammpsFrame out;
+    if (!step.empty() && !(step[0] >= 0.0 && step[0] <= 9e18))
+      file.bad(fmt::format("frame {} has configuration/step = {}; allowed [0, 9e18]", f, step[0]));
+    bool finiteBox = std::abs(box[3]) <= 1e6;  // the tilt factor xy
+    for (const double v : box) finiteBox = finiteBox && std::isfinite(v);
+    if (!finiteBox) file.bad(fmt::format("frame {} has a configuration/box that is not finite (or a tilt beyond 1e6)", f));
     out.timestep = step.empty() ? 0 : static_cast<long long>(step[0]);
     out.tiltXy = TiltConversion::lammpsFromGsd(box[3], length);
     out.box = LeesEdwardsBox(length);
     out.box.setStrain(out.tiltXy / length);
     ParticleState& s = out.state;
     s.resize(n);
+    const double sane = kSaneBoxLengths * length;
     for (std::size_t j = 0; j < n; ++j) {
+      if (!(std::abs(pos[3 * j]) <= sane && std::abs(pos[3 * j + 1]) <= sane)) {
+        file.bad(fmt::format("frame {} particle {} has the position ({}, {}): not finite numbers within "
+                             "{:g} (1e6 box lengths)", f, j, pos[3 * j], pos[3 * j + 1], sane));
+      }
       const double x = pos[3 * j] + 0.5 * length, y = pos[3 * j + 1] + 0.5 * length;
       const double periods = std::floor(y / length);
       double fx = x - periods * out.tiltXy, fy = y - periods * length;
@@ -165,13 +193,18 @@ std::vector<LammpsFrame> readGsd(const std::string& path, const LammpsReadOption
       if (fy >= length) fy -= length;
       s.x[j] = fx;
       s.y[j] = fy;
-      const int t = typeId.size() == n ? static_cast<int>(typeId[j]) : 0;
-      if (t != 0 && t != 1) file.bad(fmt::format("particle {} has typeid = {}; allowed 0 (small), 1 (large)", j, t));
+      const double type = typeId.size() == n ? typeId[j] : 0.0;
+      if (type != 0.0 && type != 1.0) file.bad(fmt::format("particle {} has typeid = {}; allowed 0 (small), 1 (large)", j, type));
+      const int t = static_cast<int>(type);
       s.species[j] = static_cast<std::uint8_t>(t);
       s.diameter[j] = diameter.size() == n ? diameter[j] : 1.0;
+      if (!(s.diameter[j] > 0.0 && s.diameter[j] <= sane))
+        file.bad(fmt::format("frame {} particle {} has diameter = {}; allowed (0, {:g}]", f, j, s.diameter[j], sane));
       if (velocity.size() == 3 * n) {
         s.vx[j] = velocity[3 * j];
         s.vy[j] = velocity[3 * j + 1];
+        if (!std::isfinite(s.vx[j]) || !std::isfinite(s.vy[j]))
+          file.bad(fmt::format("frame {} particle {} has a non-finite velocity", f, j));
       }
       s.id[j] = static_cast<std::int32_t>(j);  // GSD keeps particles in a fixed order
     }

@@ -2,19 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
+#include <charconv>
+#include <filesystem>
+
 #include <fmt/format.h>
+
+#include "particle/text_excerpt.hpp"
 
 namespace rheoband::particle {
 
 namespace {
 
 [[noreturn]] void fail(const std::string& path, std::size_t line, const std::string& what) {
-  throw std::invalid_argument(fmt::format("LAMMPS dump {} line {}: {}", path, line, what));
+  throw std::invalid_argument(printableText(fmt::format("LAMMPS dump {} line {}: {}", path, line, what)));
+}
+
+// Positions, image shifts and the box may lie this many box lengths from the cell: farther is no
+// trajectory of a sheared cell but damage (1e300, an overflowed counter).
+constexpr double kSaneBoxLengths = 1e6;
+constexpr double kSaneBox = 1e12;  // |bound| of the box
+
+// The whole line as an integer in [lo, hi], or a one-line refusal quoting an excerpt of it.
+long long integerField(const std::string& text, const char* what, long long lo, long long hi,
+                       const std::string& path, std::size_t line) {
+  const auto begin = text.find_first_not_of(" \t");
+  const auto end = text.find_last_not_of(" \t");
+  long long value = 0;
+  if (begin != std::string::npos) {
+    const char* first = text.data() + begin;
+    const char* last = text.data() + end + 1;
+    const auto [ptr, ec] = std::from_chars(first, last, value);
+    if (ec == std::errc() && ptr == last && value >= lo && value <= hi) return value;
+  }
+  fail(path, line, fmt::format("{} = '{}' is not an integer in [{}, {}]", what, excerpt(text), lo, hi));
 }
 
 struct Reader {
@@ -34,6 +61,23 @@ struct Reader {
   }
 };
 
+// The first v.size() whitespace-separated numbers of `line` (nan and inf are numbers here, for
+// the range check to refuse them by name); false if there are fewer.
+bool parseNumbers(const std::string& line, std::vector<double>& v) {
+  const char* p = line.data();
+  const char* end = p + line.size();
+  for (auto& x : v) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    const char* token = p;
+    while (p < end && *p != ' ' && *p != '\t') ++p;
+    if (token < p && *token == '+' && p - token > 1 && token[1] != '-') ++token;  // from_chars takes no '+'
+    if (token == p) return false;
+    const auto [last, ec] = std::from_chars(token, p, x);
+    if (ec != std::errc() || last != p) return false;
+  }
+  return true;
+}
+
 bool startsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
@@ -47,18 +91,27 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
   r.path = path;
   r.in.open(path);
   if (!r.in) throw std::invalid_argument(fmt::format("LAMMPS dump '{}' is missing or unreadable", path));
+  std::error_code sizeError;
+  const auto fileBytes = static_cast<long long>(std::filesystem::file_size(path, sizeError));
   std::vector<LammpsFrame> frames;
   std::size_t frameNumber = 0;
   std::string s;
   while (r.next(s)) {
     if (s.find_first_not_of(" \t") == std::string::npos) continue;
-    if (!startsWith(s, "ITEM: TIMESTEP")) fail(path, r.line, "expected 'ITEM: TIMESTEP', found '" + s + "'");
+    if (!startsWith(s, "ITEM: TIMESTEP")) fail(path, r.line, "expected 'ITEM: TIMESTEP', found '" + excerpt(s) + "'");
     LammpsFrame f;
-    f.timestep = std::stoll(r.require("the timestep"));
+    f.timestep = integerField(r.require("the timestep"), "the timestep", 0,
+                              std::numeric_limits<long long>::max(), path, r.line);
     if (!startsWith(r.require("ITEM: NUMBER OF ATOMS"), "ITEM: NUMBER OF ATOMS"))
       fail(path, r.line, "expected 'ITEM: NUMBER OF ATOMS'");
-    const long long atoms = std::stoll(r.require("the number of atoms"));
-    if (atoms < 0) fail(path, r.line, fmt::format("number of atoms = {} is negative", atoms));
+    // an atom line holds at least four columns of two bytes (a digit and a separator): the
+    // file's size bounds the count before anything is allocated
+    const long long atoms = integerField(r.require("the number of atoms"), "NUMBER OF ATOMS", 0,
+                                         std::numeric_limits<std::int32_t>::max(), path, r.line);
+    if (!sizeError && atoms > fileBytes / 8) {
+      fail(path, r.line, fmt::format("NUMBER OF ATOMS = {} is more than the file's {} bytes can hold",
+                                     atoms, fileBytes));
+    }
     const std::string bounds = r.require("ITEM: BOX BOUNDS");
     if (!startsWith(bounds, "ITEM: BOX BOUNDS")) fail(path, r.line, "expected 'ITEM: BOX BOUNDS'");
     const bool triclinic = bounds.find("xy") != std::string::npos;
@@ -68,6 +121,11 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
       b >> lo[d] >> hi[d];
       if (triclinic) b >> tilt[d];
       if (!b) fail(path, r.line, "box bounds line does not hold the expected numbers");
+      for (const double bound : {lo[d], hi[d], tilt[d]}) {
+        if (!(std::abs(bound) <= kSaneBox)) {
+          fail(path, r.line, fmt::format("box bound {} is not a finite number within 1e12", bound));
+        }
+      }
     }
     const double xy = tilt[0], xz = tilt[1], yz = tilt[2];
     if (triclinic) {
@@ -94,7 +152,11 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
       std::istringstream h(header.substr(11));
       std::string name;
       int c = 0;
-      while (h >> name) column[name] = c++;
+      while (h >> name) {
+        if (!column.emplace(name, c++).second) {
+          fail(path, r.line, fmt::format("ATOMS column '{}' appears twice", excerpt(name)));
+        }
+      }
     }
     auto find = [&](std::initializer_list<const char*> names) {
       for (const char* n : names)
@@ -108,7 +170,7 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
     const auto radius = find({"radius"}), diameter = find({"diameter"});
     if (id.first < 0 || type.first < 0 || px.first < 0 || py.first < 0 ||
         (radius.first < 0 && diameter.first < 0))
-      fail(path, r.line, "ATOMS columns '" + header.substr(11) +
+      fail(path, r.line, "ATOMS columns '" + excerpt(header.substr(11)) +
                               "' lack one of: id, type, x y (or xu yu, xs ys), radius or diameter");
     const bool scaled = px.second[1] == 's';
     const bool unwrapped = px.second == "xu" || px.second == "xsu";
@@ -123,13 +185,25 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
     for (long long a = 0; a < atoms; ++a) {
       const std::string row = r.require("an atom line");
       if (!keep) continue;
-      std::istringstream in(row);
-      for (auto& x : v) in >> x;
-      if (!in) fail(path, r.line, fmt::format("atom line has fewer than {} numbers", columns));
+      if (!parseNumbers(row, v)) {
+        fail(path, r.line, fmt::format("atom line '{}' does not start with {} numbers", excerpt(row), columns));
+      }
       const auto j = static_cast<std::size_t>(a);
-      const int t = static_cast<int>(v[static_cast<std::size_t>(type.first)]);
-      if (t != 1 && t != 2) fail(path, r.line, fmt::format("atom type = {} is not 1 (small) or 2 (large)", t));
-      st.id[j] = static_cast<std::int32_t>(v[static_cast<std::size_t>(id.first)]);
+      const double typeValue = v[static_cast<std::size_t>(type.first)];
+      if (typeValue != 1.0 && typeValue != 2.0)
+        fail(path, r.line, fmt::format("atom type = {} is not 1 (small) or 2 (large)", typeValue));
+      const int t = static_cast<int>(typeValue);
+      const double idValue = v[static_cast<std::size_t>(id.first)];
+      if (!(idValue >= 0.0 && idValue <= 2147483647.0) || idValue != std::floor(idValue))
+        fail(path, r.line, fmt::format("atom id = {} is not an integer in [0, 2147483647]", idValue));
+      for (std::size_t c = 0; c < columns; ++c) {
+        const double limit = kSaneBoxLengths * length;
+        if (!(std::abs(v[c]) <= limit)) {
+          fail(path, r.line, fmt::format("atom column {} = {} is not a finite number within {:g} "
+                                         "(1e6 box lengths)", c + 1, v[c], limit));
+        }
+      }
+      st.id[j] = static_cast<std::int32_t>(idValue);
       st.species[j] = static_cast<std::uint8_t>(t - 1);
       double x = v[static_cast<std::size_t>(px.first)], y = v[static_cast<std::size_t>(py.first)];
       if (scaled) {
@@ -159,6 +233,9 @@ std::vector<LammpsFrame> readLammpsDump(const std::string& path, const LammpsRea
       if (vy.first >= 0) st.vy[j] = v[static_cast<std::size_t>(vy.first)];
       st.diameter[j] = radius.first >= 0 ? 2.0 * v[static_cast<std::size_t>(radius.first)]
                                          : v[static_cast<std::size_t>(diameter.first)];
+      if (!(st.diameter[j] > 0.0)) {
+        fail(path, r.line, fmt::format("atom diameter = {} is not positive", st.diameter[j]));
+      }
     }
     if (keep) {
       frames.push_back(std::move(f));
