@@ -5,6 +5,13 @@
 // temporary name (NAME.partial, synced to the disk) until commit() renames them all over the
 // finished ones. A run that fails never commits: the previous result stays byte for byte, and
 // partialNote() tells the user where the failed run's files are.
+//
+// Commands whose result is a tree (a folder per run, checkpoints for resuming) run in a staging
+// folder instead, DIR/run.partial (stage()), and commitStage() moves each of its entries over
+// DIR's. The staging folder outlives a failed or interrupted run, so the rerun resumes from its
+// checkpoints; a new staging folder starts from the previous result, hard-linked (every file
+// rheoband writes is replaced by a rename, never rewritten in place, so the links never change
+// the previous result).
 #include <string>
 #include <vector>
 
@@ -33,6 +40,16 @@ class OutputFolder {
   void commit();
   // "partial output in DIR/a.partial, DIR/b.partial; the previous result in DIR is unchanged"
   std::string partialNote() const;
+
+  // DIR/run.partial: created if absent, from the previous result's .json, .h5 and .bin files
+  // (hard links) unless `fresh`; with `fresh` an existing one is emptied first.
+  std::string stage(bool fresh);
+  // Moves every entry of the staging folder over the entry of the same name in DIR (each by an
+  // atomic exchange of names; summary.json last, after the previous summary.json is put aside, so
+  // an interrupted commit leaves no summary.json and so no result), then removes the staging folder.
+  void commitStage();
+  // The staging folder's path (whether or not it exists).
+  std::string stagingPath() const;
 
  private:
   std::string dir_;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,8 @@
 #include <hdf5.h>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/hdf5_output.hpp"
+#include "coupling/output_folder.hpp"
 #include "coupling/shear_summary.hpp"
 #include "coupling/summary.hpp"
 #include "particle/observables/band_analysis.hpp"
@@ -56,43 +59,42 @@ Json array(const std::vector<double>& v) {
 }
 
 
-// DIR/analyze.h5: the arrays of the summary as datasets, one group per observable.
+// DIR/analyze.h5: the arrays of the summary as datasets, one group per observable, in a
+// coupling::Hdf5File (built in memory; written, synced and renamed when it goes out of scope).
 class H5Out {
  public:
-  explicit H5Out(const std::string& path) : path_(path), tmp_(path + ".tmp") {
-    file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file_ < 0) throw std::runtime_error("cannot create " + tmp_);
-  }
-  ~H5Out() {
-    if (file_ >= 0) H5Fclose(file_);
-  }
-  H5Out(const H5Out&) = delete;
-  H5Out& operator=(const H5Out&) = delete;
+  explicit H5Out(coupling::Hdf5File& file) : file_(file) {}
   void put(const std::string& group, const std::string& name, const std::vector<double>& v) {
-    if (H5Lexists(file_, group.c_str(), H5P_DEFAULT) <= 0) {
-      const hid_t g = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      H5Gclose(g);
-    }
-    const hsize_t n = v.size();
-    const hid_t space = H5Screate_simple(1, &n, nullptr);
-    const std::string where = group + "/" + name;
-    const hid_t set = H5Dcreate2(file_, where.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t status = H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(set);
-    H5Sclose(space);
-    if (set < 0 || status < 0) throw std::runtime_error("cannot write " + where + " to " + tmp_);
-  }
-  void close() {  // written through a temporary file and a rename, like summary.json
-    H5Fclose(file_);
-    file_ = -1;
-    std::filesystem::rename(tmp_, path_);
+    auto it = groups_.find(group);
+    if (it == groups_.end()) it = groups_.emplace(group, file_.group(group)).first;
+    coupling::writeDataset(it->second, name, v);
   }
 
  private:
-  std::string path_, tmp_;
-  hid_t file_ = -1;
+  coupling::Hdf5File& file_;
+  std::map<std::string, hid_t> groups_;
 };
+
+// The options' numbers, before any reading: a rate (when given) positive and finite, an ordered
+// peak window of finite wave numbers.
+void validateOptions(const AnalyzeOptions& o, bool rateGiven) {
+  if (rateGiven && !(std::isfinite(o.rate) && o.rate > 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "--rate = {} is not allowed: give the imposed shear rate, a positive finite number", o.rate));
+  }
+  if (!std::isfinite(o.peakQMin) || !std::isfinite(o.peakQMax) || !(o.peakQMin >= 0.0) ||
+      !(o.peakQMin < o.peakQMax)) {
+    throw std::invalid_argument(fmt::format(
+        "--peak-qmin = {} and --peak-qmax = {} are not a window: need 0 <= --peak-qmin < "
+        "--peak-qmax, both finite",
+        o.peakQMin, o.peakQMax));
+  }
+  if (!std::isfinite(o.dt) || !std::isfinite(o.qMax) ||
+      (!std::isnan(o.streamZero) && !std::isfinite(o.streamZero))) {
+    throw std::invalid_argument(fmt::format("--dt = {}, --qmax = {} and --stream-zero = {} must be finite",
+                                            o.dt, o.qMax, o.streamZero));
+  }
+}
 
 int run(const AnalyzeOptions& o) {
   const bool isGsd = o.trajectory.size() >= 4 && o.trajectory.substr(o.trajectory.size() - 4) == ".gsd";
@@ -104,6 +106,7 @@ int run(const AnalyzeOptions& o) {
       throw std::invalid_argument(fmt::format(
           "analyze trajectory '{}': box or particle count changes at timestep {}; need one system",
           o.trajectory, f.timestep));
+  coupling::OutputFolder folder(o.out, {"analyze.h5", "summary.json"}, {o.trajectory, o.gsd});
 
   p::StructureFactorOptions sfo;
   sfo.qMax = o.qMax;
@@ -215,37 +218,43 @@ int run(const AnalyzeOptions& o) {
     summary["non_affine"] =
         "skipped: needs --rate, at least 3 frames and unwrappable positions (ix iy or xu yu columns)";
   }
-  std::filesystem::create_directories(o.out);
-  H5Out h5((std::filesystem::path(o.out) / "analyze.h5").string());
-  h5.put("structure_factor", "q", s.q);
-  h5.put("structure_factor", "S", s.S);
-  h5.put("structure_factor", "S_sem", s.SSem);
-  h5.put("structure_factor", "S00", s.S00);
-  h5.put("structure_factor", "S11", s.S11);
-  h5.put("structure_factor", "S01", s.S01);
-  h5.put("profiles", "y", pr.y);
-  h5.put("profiles", "vx", pr.vx);
-  h5.put("profiles", "vx_sem", pr.vxSem);
-  h5.put("profiles", "density", pr.density);
-  h5.put("profiles", "area_fraction", pr.areaFraction);
-  if (haveRate) {
-    h5.put("profiles", "local_rate", pr.localRate);
-    h5.put("profiles", "local_rate_sem", pr.localRateSem);
-    h5.put("bands", "time", br.time);
-    h5.put("bands", "centre", br.centre);
-    h5.put("bands", "centre_sem", br.centreSem);
-    h5.put("bands", "centred_y", br.centredY);
-    h5.put("bands", "centred_local_rate", br.centredRate);
+  try {  // a failed write says where the partial output is
+    {
+      coupling::Hdf5File file(folder.partial("analyze.h5"));
+      H5Out h5(file);
+      h5.put("structure_factor", "q", s.q);
+      h5.put("structure_factor", "S", s.S);
+      h5.put("structure_factor", "S_sem", s.SSem);
+      h5.put("structure_factor", "S00", s.S00);
+      h5.put("structure_factor", "S11", s.S11);
+      h5.put("structure_factor", "S01", s.S01);
+      h5.put("profiles", "y", pr.y);
+      h5.put("profiles", "vx", pr.vx);
+      h5.put("profiles", "vx_sem", pr.vxSem);
+      h5.put("profiles", "density", pr.density);
+      h5.put("profiles", "area_fraction", pr.areaFraction);
+      if (haveRate) {
+        h5.put("profiles", "local_rate", pr.localRate);
+        h5.put("profiles", "local_rate_sem", pr.localRateSem);
+        h5.put("bands", "time", br.time);
+        h5.put("bands", "centre", br.centre);
+        h5.put("bands", "centre_sem", br.centreSem);
+        h5.put("bands", "centred_y", br.centredY);
+        h5.put("bands", "centred_local_rate", br.centredRate);
+      }
+      if (canUnwrap) {
+        h5.put("non_affine", "lag", d.lag);
+        h5.put("non_affine", "msd_x", d.msdX);
+        h5.put("non_affine", "msd_y", d.msdY);
+        h5.put("non_affine", "origins", d.origins);
+      }
+    }  // analyze.h5 written
+    summary["files"] = {"analyze.h5"};
+    folder.writeJson("summary.json", summary);
+    folder.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
   }
-  if (canUnwrap) {
-    h5.put("non_affine", "lag", d.lag);
-    h5.put("non_affine", "msd_x", d.msdX);
-    h5.put("non_affine", "msd_y", d.msdY);
-    h5.put("non_affine", "origins", d.origins);
-  }
-  h5.close();
-  summary["files"] = {"analyze.h5"};
-  coupling::writeJsonFile(o.out, summary);
   std::printf("analyze: %zu frame(s), N = %zu, L = %.6g; S* = %.4g at q* = %.4g; summary in %s/summary.json\n",
               frames.size(), frames.front().state.size(), length, s.peakS, s.peakQ, o.out.c_str());
   return 0;
@@ -261,7 +270,7 @@ void registerAnalyze(CLI::App& app) {
                   "LAMMPS text dump (columns id type x y [vx vy] radius|diameter; type 1 small, 2 large) or a .gsd file (HOOMD schema)")
       ->required();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
-  cmd->add_option("--rate", o->rate, "imposed shear rate (needed for local rates, bands, dynamics)");
+  auto* rate = cmd->add_option("--rate", o->rate, "imposed shear rate (needed for local rates, bands, dynamics)");
   cmd->add_option("--dt", o->dt, "time per LAMMPS timestep")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--bins", o->bins, "profile bins along y")->capture_default_str()->check(CLI::Range(3, 100000));
   cmd->add_option("--qmax", o->qMax, "largest |q| of S(q)")->capture_default_str()->check(CLI::PositiveNumber);
@@ -279,7 +288,8 @@ void registerAnalyze(CLI::App& app) {
   cmd->add_option("--stream-zero", o->streamZero,
                   "y (from the cell bottom) where the streaming velocity vanishes; default 0 for "
                   "LAMMPS dumps (vx = rate (y - ylo)), L/2 for GSD (rheoband's convention)");
-  cmd->callback([o] {
+  cmd->callback([o, rate] {
+    validateOptions(*o, rate->count() > 0);
     const int status = run(*o);
     if (status != 0) throw CLI::RuntimeError(status);
   });

@@ -36,7 +36,11 @@ void registerBand(CLI::App& app) {
   sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
   sub->callback([cmd]() {
     const coupling::Scene scene = loadScene(cmd->common, kDefaultBandScene);
-    const auto summary = coupling::runBand(scene, cmd->common.out, cmd->fresh);
+    coupling::OutputFolder folder(cmd->common.out, {"band.h5", "summary.json"}, {cmd->common.scene});
+    particle::installInterruptHandlers();  // each run checkpoints and stops
+    const auto summary = runStaged(folder, cmd->fresh, [&](const std::string& staging) {
+      return coupling::runBand(scene, staging, cmd->fresh);
+    });
     for (const auto& p : summary["points"]) {
       const auto& d = p["band_density"];
       std::printf("band: rate %.4g banded %s fluid fraction %s interface width %s phi_low %s%s phi_high %s%s\n",

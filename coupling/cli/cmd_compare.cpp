@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "coupling/cli/common.hpp"
+#include "coupling/output_folder.hpp"
 #include "coupling/pipeline.hpp"
 #include "coupling/summary.hpp"
 
@@ -35,6 +36,9 @@ void registerCompare(CLI::App& app) {
       ->required();
   sub->add_option("--out", cmd->out, "output directory")->capture_default_str();
   sub->callback([cmd]() {
+    std::vector<std::string> inputs = {summaryPath(cmd->predict)};
+    for (const std::string& dir : cmd->bands) inputs.push_back(summaryPath(dir));
+    coupling::OutputFolder folder(cmd->out, {"summary.json"}, inputs);
     const coupling::Json prediction = coupling::readJsonFile(summaryPath(cmd->predict));
     if (!prediction.contains("predictions")) {
       throw std::invalid_argument("compare: --predict needs a summary with `predictions`");
@@ -50,7 +54,12 @@ void registerCompare(CLI::App& app) {
     }
     const coupling::Json rows = coupling::compareRuns(prediction, band);
     if (rows.empty()) throw std::invalid_argument("compare: no rate is in both summaries");
-    coupling::writeJsonFile(cmd->out, coupling::Json{{"comparison", rows}});
+    try {
+      folder.writeJson("summary.json", coupling::Json{{"comparison", rows}});
+      folder.commit();
+    } catch (const std::runtime_error& e) {  // a failed write
+      throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
+    }
     std::printf("%s\n", rows.dump(2).c_str());
   });
 }

@@ -38,7 +38,11 @@ void registerFit(CLI::App& app) {
     for (const auto& assignment : options->overrides) scene.set(assignment);
     scene.rejectUnknownKeys();
     const auto fitOptions = coupling::fitOptionsFromScene(scene);
-    const auto report = coupling::runFit(options->flowCurve, options->out, fitOptions);
+    coupling::OutputFolder folder(options->out, {"flow_curve.json", "summary.json"},
+                                  {options->flowCurve, options->scene});
+    const auto report = runStaged(folder, true, [&](const std::string& staging) {
+      return coupling::runFit(options->flowCurve, staging, fitOptions);
+    });
     for (const auto& f : report.fits) {
       std::string window = "none";
       if (f.window)

@@ -37,11 +37,11 @@ void registerFlowCurve(CLI::App& app) {
   sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
   sub->callback([cmd]() {
     const coupling::Scene scene = loadScene(cmd->common, kDefaultFlowCurveScene);
-    // locked against a second run; files are replaced one by one, each atomically
-    const coupling::OutputFolder folder(cmd->common.out, {"flowcurve.h5", "summary.json"},
-                                        {cmd->common.scene});
+    coupling::OutputFolder folder(cmd->common.out, {"summary.json"}, {cmd->common.scene});
     particle::installInterruptHandlers();  // each rate's run checkpoints and stops
-    const auto summary = coupling::runFlowCurve(scene, cmd->common.out, cmd->fresh);
+    const auto summary = runStaged(folder, cmd->fresh, [&](const std::string& staging) {
+      return coupling::runFlowCurve(scene, staging, cmd->fresh);
+    });
     std::printf("flowcurve: %zu points written to %s/summary.json\n", summary["points"].size(),
                 cmd->common.out.c_str());
   });

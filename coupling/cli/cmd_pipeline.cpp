@@ -70,7 +70,11 @@ void registerPipeline(CLI::App& app) {
   sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
   sub->callback([cmd]() {
     const coupling::Scene scene = loadScene(cmd->common, coupling::defaultPipelineScene());
-    const auto summary = coupling::runPipeline(scene, cmd->common.out, cmd->fresh);
+    coupling::OutputFolder folder(cmd->common.out, {"summary.json"}, {cmd->common.scene});
+    particle::installInterruptHandlers();  // each run checkpoints and stops
+    const auto summary = runStaged(folder, cmd->fresh, [&](const std::string& staging) {
+      return coupling::runPipeline(scene, staging, cmd->fresh);
+    });
     printTable(summary);
   });
 }

@@ -1,5 +1,6 @@
 // rheoband predict SCENE: the continuum prediction (selected stress, band rates and fractions,
 // interface width, profile) at each rate of continuum.rate / continuum.rates.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -112,33 +113,26 @@ struct ProfileRow {
 // profile.h5: /rate, /selected_stress, /banded (one entry per rate) and /profiles/NNN/{y, g}
 // (and phi with the two-field model) with attributes rate, selected_stress, banded.
 void writeProfiles(const std::string& path, const std::vector<ProfileRow>& rows) {
-  const std::string tmp = path + ".tmp";
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp);
+  coupling::Hdf5File file(path);  // built in memory; written, synced and renamed when closed
   std::vector<double> rate, stress, banded;
   for (const auto& r : rows) {
     rate.push_back(r.rate);
     stress.push_back(r.stress);
     banded.push_back(r.banded ? 1.0 : 0.0);
   }
-  writeDataset(file, "rate", rate);
-  writeDataset(file, "selected_stress", stress);
-  writeDataset(file, "banded", banded);
-  const hid_t group = H5Gcreate2(file, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  writeDataset(file.id(), "rate", rate);
+  writeDataset(file.id(), "selected_stress", stress);
+  writeDataset(file.id(), "banded", banded);
+  file.group("profiles");
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const hid_t g = H5Gcreate2(group, fmt::format("{:03d}", i).c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                               H5P_DEFAULT);
+    const hid_t g = file.group(fmt::format("profiles/{:03d}", i));
     writeDataset(g, "y", rows[i].y);
     writeDataset(g, "g", rows[i].g);
     if (!rows[i].phi.empty()) writeDataset(g, "phi", rows[i].phi);
     writeAttribute(g, "rate", rows[i].rate);
     writeAttribute(g, "selected_stress", rows[i].stress);
     writeAttribute(g, "banded", rows[i].banded ? 1.0 : 0.0);
-    H5Gclose(g);
   }
-  H5Gclose(group);
-  H5Fclose(file);
-  std::filesystem::rename(tmp, path);
 }
 
 ProfileRow profileOf(const continuum::SteadyResult& r) {
@@ -244,6 +238,30 @@ std::pair<double, double> oneFieldConstruction(const continuum::FlowCurve& curve
   return {curve.stress(rate), pair && rate >= pair->rateHigh ? 1.0 : 0.0};
 }
 
+// An interface wider than the domain is no band: the gradient term would flatten any profile.
+// The width is the one the solver starts from (docs/continuum.md): w = 2 min(xi_low, xi_high),
+// xi = sqrt(kappa(g) / sigma'(g)) on the two band rates of the equal-area construction; it scales
+// as sqrt(kappa), which gives the largest kappa allowed.
+void refuseWiderThanDomain(const coupling::Scene& scene, const coupling::ContinuumScene& cs) {
+  const continuum::FlowCurve& curve = *cs.problem.curve;
+  const continuum::Gradient& gradient = cs.problem.gradient;
+  const double height = cs.problem.height;
+  for (const double rate : cs.rates) {
+    const auto pair = continuum::equalAreaPair(curve, gradient, rate);
+    if (!pair || !(rate > pair->rateLow && rate < pair->rateHigh)) continue;  // no interface
+    const auto xi = [&](double g) { return std::sqrt(gradient.kappa(g) / std::max(curve.slope(g), 1e-300)); };
+    const double width = 2.0 * std::min(xi(pair->rateLow), xi(pair->rateHigh));
+    if (width < height) continue;
+    const double kappaMax = gradient.kappa0 * (height / width) * (height / width);
+    throw std::invalid_argument(fmt::format(
+        "continuum.kappa = {:.6g} gives an interface width of {:.4g} at rate {:.6g} (2 min "
+        "sqrt(kappa / sigma') at the band rates {:.4g} and {:.4g}), wider than the domain "
+        "continuum.height = {:.6g}: allowed continuum.kappa < {:.4g}{}",
+        gradient.kappa0, width, rate, pair->rateLow, pair->rateHigh, height, kappaMax,
+        scene.has("continuum.kappa") ? "" : " (the default kappa)"));
+  }
+}
+
 struct ModelChoice {
   bool twoField = false;
   std::string reason;
@@ -275,8 +293,8 @@ void runPredict(const PredictCommand& cmd) {
   const coupling::Scene scene = loadScene(cmd.common, kDefaultPredictScene);
   const coupling::ContinuumScene cs = coupling::readContinuumScene(scene);
   using coupling::ContinuumModel;
-  const std::filesystem::path out(cmd.common.out);
-  std::filesystem::create_directories(out);
+  refuseWiderThanDomain(scene, cs);
+  coupling::OutputFolder folder(cmd.common.out, {"profile.h5", "summary.json"}, {cmd.common.scene});
 
   coupling::Json list = coupling::Json::array();
   std::vector<ProfileRow> profiles;
@@ -382,7 +400,11 @@ void runPredict(const PredictCommand& cmd) {
     if (boot) j["bootstrap"] = bootstrapJson(*boot);
     list.push_back(j);
   }
-  writeProfiles((out / "profile.h5").string(), profiles);
+  try {
+    writeProfiles(folder.partial("profile.h5"), profiles);
+  } catch (const std::runtime_error& e) {  // a failed write
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
+  }
 
   coupling::Json summary;
   summary["command"] = "predict";
@@ -411,9 +433,14 @@ void runPredict(const PredictCommand& cmd) {
   summary["band_pairs"] = cs.options.bandPairs;
   summary["predictions"] = list;
   summary["wall_seconds"] = wall;
-  summary["profile_file"] = (out / "profile.h5").string();
+  summary["profile_file"] = folder.path("profile.h5");
   summary["scene"] = scene.toToml();
-  coupling::writeJsonFile(out.string(), summary);
+  try {
+    folder.writeJson("summary.json", summary);
+    folder.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), folder.partialNote()));
+  }
   for (const auto& l : lines) std::printf("%s\n", l.c_str());
 }
 

@@ -22,7 +22,11 @@ void registerSurface(CLI::App& app) {
   sub->add_flag("--fresh", cmd->fresh, "ignore checkpoints in --out and start over");
   sub->callback([cmd]() {
     const coupling::Scene scene = loadScene(cmd->common);
-    const auto result = coupling::runSurface(scene, cmd->common.out, cmd->fresh);
+    coupling::OutputFolder folder(cmd->common.out, {"surface.json", "summary.json"}, {cmd->common.scene});
+    particle::installInterruptHandlers();  // each run checkpoints and stops
+    const auto result = runStaged(folder, cmd->fresh, [&](const std::string& staging) {
+      return coupling::runSurface(scene, staging, cmd->fresh);
+    });
     std::printf("surface: %zu x %zu points written to %s/surface.json\n", result.surface.phi.size(),
                 result.surface.rate.size(), cmd->common.out.c_str());
   });

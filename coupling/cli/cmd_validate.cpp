@@ -28,7 +28,10 @@ void registerValidate(CLI::App& app) {
   sub->add_option("--only", cmd->only, "run only these checks (names as in summary.json)")
       ->delimiter(',');
   sub->callback([cmd]() {
-    const auto summary = coupling::runValidation(cmd->out, cmd->quick, !cmd->quiet, cmd->only);
+    coupling::OutputFolder folder(cmd->out, {"summary.json"});
+    const auto summary = runStaged(folder, false, [&](const std::string& staging) {
+      return coupling::runValidation(staging, cmd->quick, !cmd->quiet, cmd->only);
+    });
     std::printf("validate: %d of %d checks pass (%.0f CPU s); %s/summary.json\n",
                 summary["passed"].get<int>(), summary["total"].get<int>(),
                 summary["cpu_seconds"].get<double>(), cmd->out.c_str());

@@ -1,11 +1,14 @@
 #pragma once
 // What every subcommand shares: a scene file, --set overrides, --out.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "coupling/output_folder.hpp"
 #include "coupling/scene.hpp"
+#include "particle/interrupt.hpp"
 
 namespace rheoband::cli {
 
@@ -20,6 +23,28 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool sceneRequi
 // Reads the scene (or `embeddedDefault` when no file was given), applies the overrides and
 // rejects unknown keys.
 coupling::Scene loadScene(const CommonOptions& options, const std::string& embeddedDefault = "");
+
+// Runs `body(folder.stage(fresh))` and commits the staging folder over the result. A failure's
+// message (an interrupt aside: the rerun resumes from the staging folder) ends with where the
+// partial output is and that the previous result is unchanged.
+template <class Body>
+auto runStaged(coupling::OutputFolder& folder, bool fresh, Body&& body) {
+  const std::string staging = folder.stage(fresh);
+  auto note = [&](const std::exception& e) { return std::string(e.what()) + "; " + folder.partialNote(); };
+  try {
+    auto result = body(staging);
+    folder.commitStage();
+    return result;
+  } catch (const particle::Interrupted&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    if (particle::interruptSignal() != 0) throw;
+    throw std::invalid_argument(note(e));
+  } catch (const std::runtime_error& e) {
+    if (particle::interruptSignal() != 0) throw;
+    throw std::runtime_error(note(e));
+  }
+}
 
 // Each subcommand lives in its own cmd_*.cpp and registers itself here. A callback returns the
 // process exit status; std::invalid_argument from anywhere becomes a one-line error and exit 2.

@@ -14,3 +14,13 @@ endif()
 add_cli_test(cli_simd_paths simd_paths.sh 300)
 add_cli_test(cli_output_folder output_folder.sh 300)
 add_cli_test(cli_signals signals.sh 300)
+if(RHEOBAND_OBSERVABLES)
+  add_test(NAME cli_output_folder_commands
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_commands.sh $<TARGET_FILE:rheoband>
+            ${PROJECT_SOURCE_DIR}/tests/observables/fixtures)
+  set_tests_properties(cli_output_folder_commands PROPERTIES LABELS unit TIMEOUT 600)
+  add_test(NAME cli_hostile_input
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input.sh $<TARGET_FILE:rheoband>
+            ${PROJECT_SOURCE_DIR}/tests/observables/fixtures)
+  set_tests_properties(cli_hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+endif()
