@@ -65,7 +65,7 @@ Json readJsonFile(const std::string& path) {
   if (!in) throw std::invalid_argument(fmt::format("file '{}' is missing or unreadable", path));
   try {
     return Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // a syntax error, or a number beyond double (out_of_range)
     throw std::invalid_argument(
         fmt::format("file '{}' is not valid JSON: {}", path, particle::excerpt(e.what(), 200)));
   }
