@@ -8,6 +8,7 @@ packages=(
   libhdf5-dev libfftw3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-h5py
+  clang libclang-rt-14-dev libomp-14-dev  # the fuzz preset: clang, libFuzzer and clang's OpenMP
 )
 missing=()
 for p in "${packages[@]}"; do
