@@ -50,8 +50,8 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> results,
     if (input.empty()) continue;
     std::error_code isDir;
     if (fs::equivalent(input, dir_, isDir) && !isDir) {
-      refuse(fmt::format("input '{}' is the output folder --out '{}', whose results would replace "
-                         "it: choose another --out",
+      refuse(fmt::format("input '{}' is the output folder --out '{}': its results would overwrite "
+                         "the input; choose another --out",
                          input, dir_));
     }
     for (const auto& name : results_) {

@@ -103,7 +103,9 @@ grep -q 'run\.partial' -r "$work/ref/pipeline" --include='*.json' \
 # 2. refusals before any work: --out a file, /dev/null, a busy folder
 touch "$work/plain"
 mkdir -p "$work/busy"
-flock "$work/busy/.rheoband.lock" sleep 600 &
+# a process holding the lock (the sleep itself holds it, so killing it releases it; its output
+# does not keep the test's pipes open)
+( exec 9>"$work/busy/.rheoband.lock"; flock 9; exec sleep 600 ) >/dev/null 2>&1 &
 holder=$!
 for _ in $(seq 100); do flock -n "$work/busy/.rheoband.lock" true 2>/dev/null || break; sleep 0.05; done
 for c in "${commands[@]}"; do
