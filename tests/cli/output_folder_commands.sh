@@ -100,6 +100,31 @@ grep -qF "\"$work/ref/predict/profile.h5\"" "$work/ref/predict/summary.json" \
 grep -q 'run\.partial' -r "$work/ref/pipeline" --include='*.json' \
   && fail "a committed summary names a path in the staging folder" || pass "committed summaries name committed paths"
 
+# an interrupted flowcurve keeps its staging folder and the previous result; the rerun resumes
+# from the staged checkpoints to the numbers of an uninterrupted run, and commits them
+long=(--set 'shear.rates=[1e-2, 3e-2]' --set shear.measure_strain=150)
+run flowcurve "$scene" "${long[@]}" --out "$work/straight" || fail "the uninterrupted flowcurve failed"
+cp -r "$work/ref/flowcurve" "$work/resumed"
+cp -r "$work/resumed" "$work/resumed_before"
+nice "$rheoband" flowcurve "$scene" "${long[@]}" --out "$work/resumed" >/dev/null 2>"$work/stderr" &
+pid=$!
+for _ in $(seq 400); do [ -d "$work/resumed/run.partial" ] && break; sleep 0.05; done
+sleep 1
+kill -INT "$pid"; wait "$pid"; status=$?
+[ "$status" -eq 130 ] && [ -d "$work/resumed/run.partial" ] && pass "SIGINT: exit 130, the staging folder kept" \
+  || fail "SIGINT: exit $status"
+diff -r -x run.partial "$work/resumed_before" "$work/resumed" >/dev/null \
+  && pass "an interrupted run left the previous result byte for byte" || fail "an interrupted run changed the previous result"
+run flowcurve "$scene" "${long[@]}" --out "$work/resumed" || fail "the rerun failed"
+[ -e "$work/resumed/run.partial" ] && fail "the completed rerun left its staging folder"
+/usr/bin/python3 - "$work/straight/summary.json" "$work/resumed/summary.json" <<'PY' \
+  && pass "the resumed run's stresses equal the uninterrupted run's" || fail "the resumed run differs"
+import json, sys
+a, b = (json.load(open(f))["points"] for f in sys.argv[1:])
+key = lambda p: [p["rate"], p["stress_xy"]["mean"], p["stress_xy"]["sem"]]
+assert len(a) == 2 and [key(p) for p in a] == [key(p) for p in b], (a, b)
+PY
+
 # 2. refusals before any work: --out a file, /dev/null, a busy folder
 touch "$work/plain"
 mkdir -p "$work/busy"
