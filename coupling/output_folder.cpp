@@ -259,7 +259,8 @@ void OutputFolder::commitStage() {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(staging, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name != "summary.json") names.push_back(name);
+    // hidden entries are the commit's own (a previous summary put aside by a failed commit)
+    if (name != "summary.json" && !name.empty() && name.front() != '.') names.push_back(name);
   }
   if (ec) throw std::runtime_error(fmt::format("cannot read '{}': {}", staging.string(), ec.message()));
   std::sort(names.begin(), names.end());

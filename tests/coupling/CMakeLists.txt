@@ -1,6 +1,7 @@
 # coupling/: constitutive fits (test_fit).
 add_rheoband_test(test_fit SOURCES test_fit.cpp LIBS rheoband_coupling)
 add_rheoband_test(test_surface_data SOURCES test_surface_data.cpp LIBS rheoband_coupling)
+add_rheoband_test(test_output_folder SOURCES test_output_folder.cpp LIBS rheoband_coupling)
 # The command and the plotting script end to end, and bad input at the command line.
 if(TARGET rheoband)
   add_test(NAME fit_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_cli.sh $<TARGET_FILE:rheoband>
