@@ -3,12 +3,14 @@
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "coupling/cli/common.hpp"
 #include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
+#include "particle/text_excerpt.hpp"
 
 namespace rheoband::cli {
 
@@ -30,6 +32,12 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 }
 
 }  // namespace rheoband::cli
+
+namespace {
+// Every message printed is one printable line, whatever input it quotes (the parsers quote
+// excerpts already; this covers any other path).
+std::string shown(const char* message) { return rheoband::particle::excerpt(message, 4000); }
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rheoband: shear banding of soft attractive particles, from MD to continuum"};
@@ -57,7 +65,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rheoband: error: %s\n", e.what());
+    std::fprintf(stderr, "rheoband: error: %s\n", shown(e.what()).c_str());
     return 2;
   } catch (const rheoband::particle::Interrupted& e) {  // checkpoint written: exit 128 + signal
     std::fprintf(stderr, "rheoband: %s\n", e.what());
@@ -67,7 +75,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rheoband: interrupted; rerun the same command to resume\n");
       return 128 + signal;
     }
-    std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
+    std::fprintf(stderr, "rheoband: failed: %s\n", shown(e.what()).c_str());
     return 3;
   }
   return 0;
