@@ -1,4 +1,5 @@
 #include "continuum/flow_curve.hpp"
+#include "continuum/number_text.hpp"
 
 #include <cmath>
 #include <algorithm>
@@ -153,13 +154,13 @@ std::shared_ptr<const FlowCurve> makeFlowCurve(const std::string& model,
   if (known == models.end()) {
     std::string allowed;
     for (const auto& [name, unused] : models) allowed += (allowed.empty() ? "" : ", ") + name;
-    throw std::invalid_argument(where + ".model = \"" + model + "\" is not one of: " + allowed);
+    throw std::invalid_argument(where + ".model = \"" + inputText(model) + "\" is not one of: " + allowed);
   }
   for (const auto& [key, unused] : p) {
     bool ok = false;
     for (const auto& param : known->second) ok = ok || param.name == key;
     if (!ok) {
-      throw std::invalid_argument(where + "." + key + " is not a parameter of flow-curve model \"" +
+      throw std::invalid_argument(where + "." + inputText(key) + " is not a parameter of flow-curve model \"" +
                                   model + "\"");
     }
   }

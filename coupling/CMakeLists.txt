@@ -27,7 +27,7 @@ target_link_libraries(rheoband_coupling PUBLIC rheoband_particle rheoband_contin
 
 add_executable(rheoband cli/main.cpp cli/cmd_shear.cpp cli/cmd_flowcurve.cpp cli/cmd_surface.cpp)
 # The validation suite against the paper (coupling/validate.cpp) and `rheoband validate`.
-target_sources(rheoband_coupling PRIVATE validate.cpp)
+target_sources(rheoband_coupling PRIVATE validate.cpp paper_campaign.cpp paper_checks.cpp)
 target_sources(rheoband PRIVATE cli/cmd_validate.cpp)
 target_link_libraries(rheoband PRIVATE rheoband_coupling CLI11::CLI11 OpenMP::OpenMP_CXX rheoband_warnings)
 
@@ -36,7 +36,7 @@ target_sources(rheoband_coupling PRIVATE fit.cpp fit_models.cpp)
 target_sources(rheoband PRIVATE cli/cmd_fit.cpp)
 
 # Continuum prediction (coupling/continuum_scene.cpp) and `rheoband predict`.
-target_sources(rheoband_coupling PRIVATE continuum_scene.cpp)
+target_sources(rheoband_coupling PRIVATE continuum_scene.cpp continuum_prediction.cpp)
 target_sources(rheoband PRIVATE cli/cmd_predict.cpp)
 target_link_libraries(rheoband PRIVATE HDF5::HDF5)
 

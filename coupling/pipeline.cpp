@@ -1,4 +1,8 @@
 #include "coupling/pipeline.hpp"
+#include "continuum/two_field.hpp"
+#include "coupling/surface_data.hpp"
+#include "coupling/surface_sweep.hpp"
+#include "coupling/continuum_prediction.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -253,6 +257,29 @@ Json compareRuns(const Json& prediction, const Json& band) {
       row["measured_" + key + "_per_seed"] = perSeedJson(perSeed);
       within[key] = optionalJson(decide(predicted, measured, kResolution).within2se);
     }
+    // what the bands' densities are made of: the particle phase's own area fraction and the
+    // cavities (particle/observables/cavity_profile.hpp), and each band's normal stress
+    for (const char* key : {"phi_material_low", "phi_material_high", "cavity_low", "cavity_high",
+                            "normal_stress_low", "normal_stress_high"}) {
+      if (!runs.front()->contains("band_density") || !(*runs.front())["band_density"].contains(key)) continue;
+      const auto perSeed = perSeedValues(runs, "band_threshold", "band_density", key);
+      row[std::string("measured_") + key] = statJson(ensembleOf(perSeed));
+    }
+    // the normal stress that balances across the bands: the prediction's selected pressure
+    // against the runs' -sigma_yy (the two-field model only)
+    if (p->contains("selected_pressure") && (*p)["selected_pressure"].is_number()) {
+      row["predicted_pressure"] = (*p)["selected_pressure"];
+      std::vector<particle::MeanSem> normal;  // per seed, every seed (banded or not)
+      for (const Json* m : runs) {
+        const particle::MeanSem yy =
+            m->contains("stress_yy") ? typedMeanSem((*m)["stress_yy"]) : particle::MeanSem{NAN, NAN};
+        normal.push_back({-yy.mean, yy.sem});
+      }
+      const EnsembleStat measuredPressure = ensembleOf(normal);
+      row["measured_pressure"] = statJson(measuredPressure);
+      const particle::MeanSem predictedPressure{(*p)["selected_pressure"].get<double>(), 0.0};
+      within["pressure"] = optionalJson(decide(predictedPressure, measuredPressure, kResolution).within2se);
+    }
     int drifting = 0;
     for (const Json* m : runs) {
       if (!m->contains("band_density")) continue;
@@ -280,6 +307,45 @@ std::string measuredCell(const Json& row, const char* value, const char* bandedS
   if (bandedSeeds == 0) return fmt::format("not banded (0/{})", seeds);
   const std::string text = meanSemCell(row.contains(value) ? row[value] : Json());
   return bandedSeeds == seeds ? text : fmt::format("{} ({}/{} banded)", text, bandedSeeds, seeds);
+}
+
+Json predictOnSurface(const Scene& scene, const Surface& surface, const std::string& origin, double phiMean,
+                      double height, const std::vector<double>& rates, double kappa) {
+  ContinuumScene cs;
+  cs.rates = rates;
+  cs.problem.rate = rates.front();
+  cs.problem.height = height;
+  cs.problem.gradient.kappa0 = kappa;
+  cs.surface = std::make_shared<const continuum::FlowSurface>(continuumSurfaceGrid(surface, origin));
+  cs.curveSource = origin;
+  cs.phiMean = phiMean;
+  cs.problem.curve = std::make_shared<continuum::ConstantVolumeCurve>(cs.surface, cs.phiMean);
+  const std::string model = scene.string("continuum.model", "auto");
+  if (model != "auto" && model != "one_field" && model != "two_field") {
+    throw std::invalid_argument("scene key continuum.model = \"" + model +
+                                "\" is not allowed (allowed: auto, one_field, two_field)");
+  }
+  cs.model = model == "one_field"   ? ContinuumModel::kOneField
+             : model == "two_field" ? ContinuumModel::kTwoField
+                                    : ContinuumModel::kAuto;
+  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
+  cs.bootstrapSamples = static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
+  cs.bootstrapSeed = static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+  Json prediction = predictContinuum(cs).summary;
+  // the comparison reads {mean, sem}: the bootstrap's spread where the row has one
+  for (Json& row : prediction["predictions"]) {
+    auto spread = [&](const char* key) -> Json {
+      const Json* boot = row.contains("bootstrap") ? &row["bootstrap"] : nullptr;
+      if (boot == nullptr || !boot->contains(key)) return nullptr;
+      const Json& sd = (*boot)[key]["sd"];
+      return sd.is_number() ? sd : Json(nullptr);
+    };
+    for (const char* key : {"fraction_high", "selected_stress", "phi_low", "phi_high", "interface_width"}) {
+      const Json value = row[key];
+      row[key] = value.is_number() ? Json{{"mean", value}, {"sem", spread(key)}} : meanSem(NAN, NAN);
+    }
+  }
+  return prediction;
 }
 
 const char* defaultPipelineScene() { return kPipelineDefaultScene; }
@@ -364,7 +430,27 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
       }
     }
   }
-  Json prediction = predictBands(*curve, request);
+  Json prediction;
+  double surfaceCpu = 0.0;
+  if (scene.has("surface.phis")) {
+    // a measured surface around phi: the continuum model that the density coupling needs
+    std::fprintf(stderr, "pipeline: 4/5 surface and continuum prediction\n");
+    const auto surfaceCached = reusable(out / "surface");
+    const fs::path surfaceDir = out / "surface";
+    Surface surface;
+    if (surfaceCached) {
+      surface = readSurfaceFile((surfaceDir / "surface.json").string());
+      surfaceCpu = (*surfaceCached)["cpu_seconds"].get<double>();
+    } else {
+      SurfaceResult measured = runSurface(scene, surfaceDir.string(), fresh);
+      surface = std::move(measured.surface);
+      surfaceCpu = measured.summary["cpu_seconds"].get<double>();
+    }
+    prediction = predictOnSurface(scene, surface, (surfaceDir / "surface.json").string(), ps.system.phi,
+                                  height, rates, request.kappa);
+  } else {
+    prediction = predictBands(*curve, request);
+  }
   prediction["kappa_source"] = kappaSource;
   prediction["calibration_rates"] = calibrationRates;
   prediction["flow_curve"] = {{"model", curve->model()}, {"parameters", curve->parameterMap()}};
@@ -386,8 +472,8 @@ Json runPipeline(const Scene& scene, const std::string& outDir, bool fresh) {
   summary["fit_best"] = report.best;
   summary["fit_model_used"] = curve->model();
   summary["height"] = height;
-  summary["cpu_seconds"] = {{"flow_curve", smallCpu}, {"large_runs", largeCpu},
-                            {"ratio", smallCpu / largeCpu}};
+  summary["cpu_seconds"] = {{"flow_curve", smallCpu}, {"surface", surfaceCpu}, {"large_runs", largeCpu},
+                            {"ratio", (smallCpu + surfaceCpu) / largeCpu}};
   summary["wall_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
   summary["scene"] = scene.toToml();
   writeJsonFile((out / "compare").string(), Json{{"comparison", comparison}});

@@ -60,6 +60,9 @@ regressions="$fixtures/../../fuzz/regressions"
 expect "ATOMS column 'vx' appears twice" analyze "$regressions/lammps_dump/duplicate_column.dump"
 expect "is not valid JSON: [json.exception.out_of_range.406] number overflow parsing" \
   fit "$regressions/flow_curve_json/number_overflow.json"
+printf '[continuum]\nheight = 10.0\nrate = 1e-2\nkappa = 1e-2\n' >"$work/curve_file.toml"
+expect "parameters.model = \"herschel\x7fbulkley\" is not one of: bagnold, bump" \
+  predict "$work/curve_file.toml" --set "continuum.flow_curve.file=\"$regressions/flow_curve_json/model_name_raw_byte.json\""
 printf '[continuum]\nheight = 10.0\nrate = 1e-2\nphi = 0.72\nkappa = 1e-2\n[continuum.flow_curve]\nmodel = "surface"\n' >"$work/surface.toml"
 expect "is not valid JSON: [json.exception.out_of_range.406] number overflow parsing" \
   predict "$work/surface.toml" --set "continuum.flow_curve.file=\"$regressions/surface_json/number_overflow.json\""
