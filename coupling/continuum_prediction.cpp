@@ -213,33 +213,26 @@ ModelChoice chooseModel(const continuum::TwoFieldSelection& sel, double stress1,
 // profile.h5: /rate, /selected_stress, /banded (one entry per rate) and /profiles/NNN/{y, g}
 // (and phi with the two-field model) with attributes rate, selected_stress, banded.
 void writePredictionProfiles(const std::string& path, const std::vector<ProfileRow>& rows) {
-  const std::string tmp = path + ".tmp";
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot create " + tmp);
+  Hdf5File file(path);  // built in memory; written, synced and renamed when closed
   std::vector<double> rate, stress, banded;
   for (const auto& r : rows) {
     rate.push_back(r.rate);
     stress.push_back(r.stress);
     banded.push_back(r.banded ? 1.0 : 0.0);
   }
-  writeDataset(file, "rate", rate);
-  writeDataset(file, "selected_stress", stress);
-  writeDataset(file, "banded", banded);
-  const hid_t group = H5Gcreate2(file, "profiles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  writeDataset(file.id(), "rate", rate);
+  writeDataset(file.id(), "selected_stress", stress);
+  writeDataset(file.id(), "banded", banded);
+  file.group("profiles");
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const hid_t g = H5Gcreate2(group, fmt::format("{:03d}", i).c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                               H5P_DEFAULT);
+    const hid_t g = file.group(fmt::format("profiles/{:03d}", i));
     writeDataset(g, "y", rows[i].y);
     writeDataset(g, "g", rows[i].g);
     if (!rows[i].phi.empty()) writeDataset(g, "phi", rows[i].phi);
     writeAttribute(g, "rate", rows[i].rate);
     writeAttribute(g, "selected_stress", rows[i].stress);
     writeAttribute(g, "banded", rows[i].banded ? 1.0 : 0.0);
-    H5Gclose(g);
   }
-  H5Gclose(group);
-  H5Fclose(file);
-  std::filesystem::rename(tmp, path);
 }
 
 ContinuumPrediction predictContinuum(const ContinuumScene& cs) {

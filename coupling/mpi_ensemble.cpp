@@ -103,6 +103,12 @@ Session::~Session() {
 int rank() { return gRank; }
 int ranks() { return gRanks; }
 
+void barrier() {
+#ifdef RHEOBAND_HAVE_MPI
+  if (gStarted && gRanks > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
 std::vector<int> jobRanks(std::size_t jobs) {
   std::vector<int> r(jobs);
   for (std::size_t j = 0; j < jobs; ++j) r[j] = static_cast<int>(j % static_cast<std::size_t>(gRanks));

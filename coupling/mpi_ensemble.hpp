@@ -36,6 +36,9 @@ inline bool runsJob(std::size_t job) { return job % static_cast<std::size_t>(ran
 // jobs; the others are left as they are). Called by every rank; without MPI it does nothing.
 void gatherSweep(std::vector<SweepPoint>& points, std::vector<std::string>& errors);
 
+// Waits for every rank (without MPI: returns at once).
+void barrier();
+
 // The rank of each of `jobs` runs (job % ranks).
 std::vector<int> jobRanks(std::size_t jobs);
 

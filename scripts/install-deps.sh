@@ -10,6 +10,7 @@ packages=(
   python3-numpy python3-scipy python3-matplotlib python3-h5py
   # MPI ensembles and LAMMPS as the engine of large runs (docs/scaling.md; optional at build time)
   libopenmpi-dev openmpi-bin lammps
+  clang libclang-rt-14-dev libomp-14-dev  # the fuzz preset: clang, libFuzzer and clang's OpenMP
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -70,7 +70,10 @@ void registerValidate(CLI::App& app) {
   sub->callback([cmd]() {
     if (!cmd->paper) {
       if (cmd->dryRun) throw std::invalid_argument("validate --dry-run needs --paper");
-      const auto summary = coupling::runValidation(cmd->out, cmd->quick, !cmd->quiet, cmd->only);
+      coupling::OutputFolder folder(cmd->out, {"summary.json"});
+      const auto summary = runStaged(folder, false, [&](const std::string& staging) {
+        return coupling::runValidation(staging, cmd->quick, !cmd->quiet, cmd->only);
+      });
       std::printf("validate: %d of %d checks pass (%.0f CPU s); %s/summary.json\n",
                   summary["passed"].get<int>(), summary["total"].get<int>(),
                   summary["cpu_seconds"].get<double>(), cmd->out.c_str());
@@ -87,6 +90,8 @@ void registerValidate(CLI::App& app) {
       dryRun(*cmd);
       return;
     }
+    // the campaign resumes run by run in its own folder: locked against a second campaign
+    const coupling::OutputFolder folder(cmd->out, {"summary.json"});
     particle::installInterruptHandlers();  // each running run checkpoints and stops
     coupling::CampaignOptions o;
     o.dir = cmd->out;

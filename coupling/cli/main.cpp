@@ -11,6 +11,7 @@
 #include "coupling/mpi_ensemble.hpp"
 #include "particle/interrupt.hpp"
 #include "particle/simd_path.hpp"
+#include "particle/text_excerpt.hpp"
 
 namespace rheoband::cli {
 
@@ -32,6 +33,12 @@ coupling::Scene loadScene(const CommonOptions& options, const std::string& embed
 }
 
 }  // namespace rheoband::cli
+
+namespace {
+// Every message printed is one printable line, whatever input it quotes (the parsers quote
+// excerpts already; this covers any other path).
+std::string shown(const char* message) { return rheoband::particle::excerpt(message, 4000); }
+}  // namespace
 
 int main(int argc, char** argv) {
   // MPI when launched by mpirun or srun (coupling/mpi_ensemble.hpp); finalized when main returns
@@ -74,7 +81,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rheoband: error: %s\n", e.what());
+    std::fprintf(stderr, "rheoband: error: %s\n", shown(e.what()).c_str());
     return 2;
   } catch (const rheoband::particle::Interrupted& e) {  // checkpoint written: exit 128 + signal
     std::fprintf(stderr, "rheoband: %s\n", e.what());
@@ -84,7 +91,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rheoband: interrupted; rerun the same command to resume\n");
       return 128 + signal;
     }
-    std::fprintf(stderr, "rheoband: failed: %s\n", e.what());
+    std::fprintf(stderr, "rheoband: failed: %s\n", shown(e.what()).c_str());
     return 3;
   }
   return 0;

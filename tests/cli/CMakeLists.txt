@@ -41,3 +41,13 @@ if(rheoband_have_mpi AND RHEOBAND_MPIRUN)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ensemble.sh $<TARGET_FILE:rheoband> ${RHEOBAND_MPIRUN})
   set_tests_properties(cli_mpi_ensemble PROPERTIES LABELS unit TIMEOUT 600)
 endif()
+if(RHEOBAND_OBSERVABLES)
+  add_test(NAME cli_output_folder_commands
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_commands.sh $<TARGET_FILE:rheoband>
+            ${PROJECT_SOURCE_DIR}/tests/observables/fixtures)
+  set_tests_properties(cli_output_folder_commands PROPERTIES LABELS unit TIMEOUT 600)
+  add_test(NAME cli_hostile_input
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input.sh $<TARGET_FILE:rheoband>
+            ${PROJECT_SOURCE_DIR}/tests/observables/fixtures)
+  set_tests_properties(cli_hostile_input PROPERTIES LABELS unit TIMEOUT 300)
+endif()
