@@ -236,7 +236,7 @@ std::string OutputFolder::stage(bool fresh) {
   // under MPI rank 0 prepares the staging folder while the others wait, then all write into it
   if (!ensemble::isOutputRank()) {
     ensemble::barrier();
-    return stagingPath().string();
+    return stagingPath();
   }
   const std::string staging = prepareStage(fresh);
   ensemble::barrier();
