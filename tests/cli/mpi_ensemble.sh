@@ -80,10 +80,11 @@ if bad:
     sys.exit(1)
 PY
 
-# a run that fails on rank 1 (its folder cannot be made: a file of that name) is reported by
-# rank 0 with its run and rank; the other runs finish and keep their folders
-mkdir -p "$work/fail"
-touch "$work/fail/rate_00_seed_1"
+# a run that fails on rank 1 (its folder in the staging folder cannot be made: a file of that
+# name) is reported by rank 0 with its run and rank; the other runs finish and keep their
+# folders in the staging folder, where a rerun resumes them
+mkdir -p "$work/fail/run.partial"
+touch "$work/fail/run.partial/rate_00_seed_1"
 set +e
 "$mpirun" -n 2 "$rheoband" "${flow[@]}" --out "$work/fail" >"$work/out" 2>"$work/err"
 status=$?
@@ -91,9 +92,9 @@ set -e
 [ $status -ne 0 ] || { echo "a failed run gave exit status 0"; exit 1; }
 grep -q "rate 0.01: on rank 1: " "$work/err" || { echo "failure not reported with its run and rank:"; cat "$work/err"; exit 1; }
 for run in rate_00_seed_0 rate_01_seed_0 rate_01_seed_1 rate_02_seed_0 rate_02_seed_1; do
-  cmp -s "$work/fail/$run/summary.json" "$work/flow/n2/$run/summary.json" ||
+  cmp -s "$work/fail/run.partial/$run/summary.json" "$work/flow/n2/$run/summary.json" ||
     [ "$(/usr/bin/python3 -c "import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:]); [d.pop(k,None) for d in (a,b) for k in ('wall_seconds','ns_per_particle_step')]; print(a==b)" \
-         "$work/fail/$run/summary.json" "$work/flow/n2/$run/summary.json")" = True ] ||
+         "$work/fail/run.partial/$run/summary.json" "$work/flow/n2/$run/summary.json")" = True ] ||
     { echo "run $run of the failed ensemble lacks its result"; exit 1; }
 done
 [ ! -e "$work/fail/summary.json" ] || { echo "a failed ensemble wrote summary.json"; exit 1; }
