@@ -57,10 +57,26 @@ void printTable(const coupling::Json& summary) {
                 measuredCell(r, "measured_phi_high", "measured_banded_threshold_seeds").c_str(),
                 fmt::format("{}/{} seeds", r.value("measured_density_drifting_seeds", 0), seeds).c_str());
   }
+  // what the band densities are made of: normal stress, voids, the particle phase's density
+  const auto& rows = summary["comparison"];
+  if (!rows.empty() && rows.front().contains("measured_phi_material_low")) {
+    std::printf("%-9s %-24s %-24s %-22s %-22s %-22s %-22s\n", "rate", "-sigma_yy slow band",
+                "-sigma_yy fast band", "cavity slow band", "cavity fast band", "particle phase slow",
+                "particle phase fast");
+    for (const auto& r : rows) {
+      std::printf("%-9.4g %-24s %-24s %-22s %-22s %-22s %-22s\n", r["rate"].get<double>(),
+                  meanSemCell(r.value("measured_normal_stress_low", coupling::Json())).c_str(),
+                  meanSemCell(r.value("measured_normal_stress_high", coupling::Json())).c_str(),
+                  meanSemCell(r.value("measured_cavity_low", coupling::Json())).c_str(),
+                  meanSemCell(r.value("measured_cavity_high", coupling::Json())).c_str(),
+                  meanSemCell(r.value("measured_phi_material_low", coupling::Json())).c_str(),
+                  meanSemCell(r.value("measured_phi_material_high", coupling::Json())).c_str());
+    }
+  }
   const auto& cpu = summary["cpu_seconds"];
-  std::printf("CPU seconds: flow curve %.0f, large runs %.0f (ratio %.2f); wall %.0f s\n",
-              cpu["flow_curve"].get<double>(), cpu["large_runs"].get<double>(), cpu["ratio"].get<double>(),
-              summary["wall_seconds"].get<double>());
+  std::printf("CPU seconds: flow curve %.0f, surface %.0f, large runs %.0f (ratio %.2f); wall %.0f s\n",
+              cpu["flow_curve"].get<double>(), cpu.value("surface", 0.0), cpu["large_runs"].get<double>(),
+              cpu["ratio"].get<double>(), summary["wall_seconds"].get<double>());
 }
 }  // namespace
 
