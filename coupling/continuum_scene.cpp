@@ -131,6 +131,18 @@ continuum::SurfaceGrid loadSurfaceFile(const std::string& path) {
   return continuumSurfaceGrid(readSurfaceFile(path), fmt::format("surface file '{}'", path));
 }
 
+void readSurfaceModelKeys(const Scene& scene, ContinuumScene& cs) {
+  const std::string modelKey = scene.string("continuum.model", "auto", {"auto", "one_field", "two_field"});
+  cs.model = modelKey == "one_field"   ? ContinuumModel::kOneField
+             : modelKey == "two_field" ? ContinuumModel::kTwoField
+                                       : ContinuumModel::kAuto;
+  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
+  cs.bootstrapSamples =
+      static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
+  cs.bootstrapSeed =
+      static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+}
+
 std::string continuumModelName(ContinuumModel model) {
   switch (model) {
     case ContinuumModel::kOneField: return "one_field";
@@ -182,15 +194,7 @@ ContinuumScene readContinuumScene(const Scene& scene) {
     }
     return path.string();
   };
-  const std::string modelKey = scene.string("continuum.model", "auto", {"auto", "one_field", "two_field"});
-  cs.model = modelKey == "one_field"   ? ContinuumModel::kOneField
-             : modelKey == "two_field" ? ContinuumModel::kTwoField
-                                       : ContinuumModel::kAuto;
-  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
-  cs.bootstrapSamples =
-      static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
-  cs.bootstrapSeed =
-      static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+  readSurfaceModelKeys(scene, cs);
   if (surfaceModel) {
     if (!hasFile) {
       throw std::invalid_argument(

@@ -36,6 +36,10 @@ struct ContinuumScene {
 
 ContinuumScene readContinuumScene(const Scene& scene);
 
+// continuum.model, continuum.kappa_phi, continuum.bootstrap_samples and continuum.bootstrap_seed
+// into `cs` (readContinuumScene, and the pipeline's prediction on a measured surface).
+void readSurfaceModelKeys(const Scene& scene, ContinuumScene& cs);
+
 // A flow-curve file: {"model": name, "parameters": {name: value}, "rate_range": [lo, hi]}.
 // Models of the fit registry (coupling/fit_models.hpp) are read by loadFittedCurve; the analytic
 // models of continuum/flow_curve.hpp are accepted too. rate_range, when present, is the data

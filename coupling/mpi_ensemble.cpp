@@ -78,7 +78,7 @@ SweepPoint unpack(const double*& in) {
 
 }  // namespace
 
-Session::Session(int& argc, char**& argv) {
+MpiRuntime::MpiRuntime(int& argc, char**& argv) {
 #ifdef RHEOBAND_HAVE_MPI
   if (!launchedByMpi()) return;
   int provided = 0;
@@ -94,7 +94,7 @@ Session::Session(int& argc, char**& argv) {
 #endif
 }
 
-Session::~Session() {
+MpiRuntime::~MpiRuntime() {
 #ifdef RHEOBAND_HAVE_MPI
   if (gStarted) MPI_Finalize();
 #endif

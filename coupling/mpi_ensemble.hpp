@@ -17,12 +17,12 @@
 namespace rheoband::coupling::ensemble {
 
 // Starts MPI in the program's main when launched by mpirun/srun; finalizes it on destruction.
-class Session {
+class MpiRuntime {
  public:
-  Session(int& argc, char**& argv);
-  ~Session();
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  MpiRuntime(int& argc, char**& argv);
+  ~MpiRuntime();
+  MpiRuntime(const MpiRuntime&) = delete;
+  MpiRuntime& operator=(const MpiRuntime&) = delete;
 };
 
 int rank();

@@ -319,17 +319,7 @@ Json predictOnSurface(const Scene& scene, const Surface& surface, const std::str
   cs.curveSource = origin;
   cs.phiMean = phiMean;
   cs.problem.curve = std::make_shared<continuum::ConstantVolumeCurve>(cs.surface, cs.phiMean);
-  const std::string model = scene.string("continuum.model", "auto");
-  if (model != "auto" && model != "one_field" && model != "two_field") {
-    throw std::invalid_argument("scene key continuum.model = \"" + model +
-                                "\" is not allowed (allowed: auto, one_field, two_field)");
-  }
-  cs.model = model == "one_field"   ? ContinuumModel::kOneField
-             : model == "two_field" ? ContinuumModel::kTwoField
-                                    : ContinuumModel::kAuto;
-  cs.kappaPhi = scene.real("continuum.kappa_phi", 0.0, atLeast(0.0));
-  cs.bootstrapSamples = static_cast<int>(scene.integer("continuum.bootstrap_samples", 32, closed(0, 10000)));
-  cs.bootstrapSeed = static_cast<std::uint64_t>(scene.integer("continuum.bootstrap_seed", 1, closed(0, 1e15)));
+  readSurfaceModelKeys(scene, cs);
   Json prediction = predictContinuum(cs).summary;
   // the comparison reads {mean, sem}: the bootstrap's spread where the row has one
   for (Json& row : prediction["predictions"]) {

@@ -42,7 +42,7 @@ std::string shown(const char* message) { return rheoband::particle::excerpt(mess
 
 int main(int argc, char** argv) {
   // MPI when launched by mpirun or srun (coupling/mpi_ensemble.hpp); finalized when main returns
-  const rheoband::coupling::ensemble::Session mpi(argc, argv);
+  const rheoband::coupling::ensemble::MpiRuntime mpi(argc, argv);
   if (rheoband::coupling::ensemble::ranks() > 1) {
     const std::string command = argc > 1 ? argv[1] : "";
     if (command != "flowcurve" && command != "surface") {
