@@ -1,4 +1,5 @@
 #include "coupling/paper_checks.hpp"
+#include "coupling/validate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -88,19 +89,6 @@ std::vector<double> phisOf(const CampaignData& data, const std::string& check, d
   }
   std::sort(phis.begin(), phis.end());
   return phis;
-}
-
-std::pair<double, double> lineFit(const std::vector<double>& x, const std::vector<double>& y) {
-  const auto n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sx += x[i];
-    sy += y[i];
-    sxx += x[i] * x[i];
-    sxy += x[i] * y[i];
-  }
-  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return {(sy - b * sx) / n, b};
 }
 
 double slopeLogLog(const std::vector<double>& x, const std::vector<double>& y) {

@@ -120,7 +120,8 @@ double dipDepth(const Curve& c) {
   return (low - c.points[k].stress.mean) / low;
 }
 
-// Linear least squares y = a + b x; returns {a, b}.
+}  // namespace
+
 std::pair<double, double> lineFit(const std::vector<double>& x, const std::vector<double>& y) {
   const auto n = static_cast<double>(x.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -133,8 +134,6 @@ std::pair<double, double> lineFit(const std::vector<double>& x, const std::vecto
   const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
   return {(sy - b * sx) / n, b};
 }
-
-}  // namespace
 
 double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size() || x.size() < 2)

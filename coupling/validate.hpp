@@ -4,6 +4,7 @@
 // check's numbers, the paper's value, pass/fail and CPU seconds to DIR/summary.json; the quick
 // checks are also a ctest (tests/validation). docs/validation.md shows the results.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coupling/summary.hpp"
@@ -78,5 +79,8 @@ Json runValidation(const std::string& dir, bool quick, bool progress,
 
 // Least-squares slope of log(y) against log(x) (tests recompute it independently).
 double logLogSlope(const std::vector<double>& x, const std::vector<double>& y);
+
+// Linear least squares y = a + b x; returns {a, b} (the suite's and the paper checks' one line fit).
+std::pair<double, double> lineFit(const std::vector<double>& x, const std::vector<double>& y);
 
 }  // namespace rheoband::coupling
